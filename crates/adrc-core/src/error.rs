@@ -1,0 +1,102 @@
+//! The one error type of the core.
+//!
+//! Every fallible constructor returns [`AdrcError`]; once an object is built, its per-step methods
+//! cannot fail on valid state. The binding crate maps each variant to a Python exception.
+
+use thiserror::Error;
+
+/// Errors raised while validating parameters and inputs.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum AdrcError {
+    /// A value is NaN or infinite.
+    #[error("{name} must be finite, got {value}")]
+    NonFinite { name: &'static str, value: f64 },
+    /// A value must be strictly positive.
+    #[error("{name} must be > 0, got {value}")]
+    NonPositive { name: &'static str, value: f64 },
+    /// A value must be non-negative.
+    #[error("{name} must be >= 0, got {value}")]
+    Negative { name: &'static str, value: f64 },
+    /// A value is outside an allowed range.
+    #[error("{name} must be {expected}, got {value}")]
+    OutOfRange {
+        name: &'static str,
+        expected: String,
+        value: f64,
+    },
+    /// An array has the wrong length or shape.
+    #[error("{name} must have {expected}, got {got}")]
+    Shape {
+        name: &'static str,
+        expected: String,
+        got: String,
+    },
+    /// An option name is not one of the known ones.
+    #[error("{name} must be one of {expected}, got {got:?}")]
+    UnknownOption {
+        name: &'static str,
+        expected: &'static str,
+        got: String,
+    },
+}
+
+/// Result alias of the core.
+pub type Result<T> = std::result::Result<T, AdrcError>;
+
+/// `value` must be finite.
+pub fn finite(name: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(AdrcError::NonFinite { name, value })
+    }
+}
+
+/// `value` must be finite and > 0.
+pub fn positive(name: &'static str, value: f64) -> Result<f64> {
+    finite(name, value)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(AdrcError::NonPositive { name, value })
+    }
+}
+
+/// `value` must be finite and >= 0.
+pub fn non_negative(name: &'static str, value: f64) -> Result<f64> {
+    finite(name, value)?;
+    if value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(AdrcError::Negative { name, value })
+    }
+}
+
+/// Applies `check` to each component of a 3-vector.
+pub fn each3(
+    name: &'static str,
+    v: [f64; 3],
+    check: fn(&'static str, f64) -> Result<f64>,
+) -> Result<[f64; 3]> {
+    for x in v {
+        check(name, x)?;
+    }
+    Ok(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn checks_name_the_argument() {
+        let e = positive("mass", -1.0).unwrap_err();
+        assert_eq!(e.to_string(), "mass must be > 0, got -1");
+        assert!(matches!(
+            finite("dt", f64::NAN),
+            Err(AdrcError::NonFinite { name: "dt", .. })
+        ));
+        assert!(non_negative("c3", 0.0).is_ok());
+        assert!(each3("friction", [1.0, -2.0, 0.0], non_negative).is_err());
+    }
+}

@@ -1,0 +1,267 @@
+//! Extended state observer with the sign term (eq. 13), explicit and implicit discretizations.
+//!
+//! See `docs/model.md`, section 4.1, for the update rules implemented here.
+
+use std::str::FromStr;
+
+use nalgebra::Vector3;
+
+use crate::error::{each3, non_negative, positive, AdrcError, Result};
+use crate::model::Robot;
+
+/// How the observer's continuous equations are discretized.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ObserverKind {
+    /// Forward Euler with `sign(0) = 0`: faithful to the paper, chatters at the sample rate.
+    Explicit,
+    /// Backward Euler with the set-valued sign (chattering-free). The default.
+    #[default]
+    Implicit,
+}
+
+impl ObserverKind {
+    /// The option's name: `"explicit"` or `"implicit"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Explicit => "explicit",
+            Self::Implicit => "implicit",
+        }
+    }
+}
+
+impl FromStr for ObserverKind {
+    type Err = AdrcError;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "explicit" => Ok(Self::Explicit),
+            "implicit" => Ok(Self::Implicit),
+            _ => Err(AdrcError::UnknownOption {
+                name: "observer",
+                expected: "'explicit', 'implicit'",
+                got: s.to_owned(),
+            }),
+        }
+    }
+}
+
+/// `sign(x)` with `sign(0) = 0`.
+#[inline]
+pub fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// Observer gains (per axis): C1 (1/s), C2 (1/s²), C3 (m/s² on x, y; rad/s² on theta).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObserverGains {
+    pub c1: Vector3<f64>,
+    pub c2: Vector3<f64>,
+    pub c3: Vector3<f64>,
+}
+
+impl ObserverGains {
+    /// The paper's gains: C1 = 250, C2 = 15, C3 = 2.5 on every axis.
+    pub fn paper() -> Self {
+        Self {
+            c1: Vector3::repeat(250.0),
+            c2: Vector3::repeat(15.0),
+            c3: Vector3::repeat(2.5),
+        }
+    }
+
+    /// Validated gains (finite, >= 0).
+    ///
+    /// # Errors
+    /// A gain is negative or non-finite.
+    pub fn new(c1: [f64; 3], c2: [f64; 3], c3: [f64; 3]) -> Result<Self> {
+        Ok(Self {
+            c1: each3("c1", c1, non_negative)?.into(),
+            c2: each3("c2", c2, non_negative)?.into(),
+            c3: each3("c3", c3, non_negative)?.into(),
+        })
+    }
+}
+
+/// The extended state observer for all three axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Observer {
+    kind: ObserverKind,
+    dt: f64,
+    gains: ObserverGains,
+    mu: Vector3<f64>,
+    b: Vector3<f64>,
+    // Implicit-form constants (section 4.1): g = 1 + a dt, A, h = C3 dt² / g.
+    g: Vector3<f64>,
+    big_a: Vector3<f64>,
+    h: Vector3<f64>,
+    x1: Vector3<f64>,
+    x2: Vector3<f64>,
+    e_prev: Vector3<f64>,
+    s_prev: Vector3<f64>,
+}
+
+impl Observer {
+    /// An observer of `robot`'s nominal model at period `dt` (s), state at zero.
+    ///
+    /// # Errors
+    /// `dt` not finite and positive.
+    pub fn new(robot: &Robot, gains: ObserverGains, dt: f64, kind: ObserverKind) -> Result<Self> {
+        positive("dt", dt)?;
+        let m = robot.inertia();
+        let mu = robot.friction();
+        let b = m.map(|x| 1.0 / x);
+        let g = Vector3::from_fn(|i, _| 1.0 + mu[i] / m[i] * dt);
+        let big_a = Vector3::from_fn(|i, _| 1.0 + gains.c1[i] * dt + gains.c2[i] * dt * dt / g[i]);
+        let h = Vector3::from_fn(|i, _| gains.c3[i] * dt * dt / g[i]);
+        Ok(Self {
+            kind,
+            dt,
+            gains,
+            mu,
+            b,
+            g,
+            big_a,
+            h,
+            x1: Vector3::zeros(),
+            x2: Vector3::zeros(),
+            e_prev: Vector3::zeros(),
+            s_prev: Vector3::zeros(),
+        })
+    }
+
+    /// Sets the estimate to position `y0` and velocity `v0`, with no stored innovation.
+    pub fn reset(&mut self, y0: &Vector3<f64>, v0: &Vector3<f64>) {
+        self.x1 = *y0;
+        self.x2 = *v0;
+        self.e_prev = Vector3::zeros();
+        self.s_prev = Vector3::zeros();
+    }
+
+    /// Advances the estimate by one period to the time of measurement `y`, `tau_prev` (N, N, N m)
+    /// being the force applied over that period. Returns the sign term `s_k` (the filter input).
+    #[inline]
+    pub fn update(&mut self, y: &Vector3<f64>, tau_prev: &Vector3<f64>) -> Vector3<f64> {
+        let dt = self.dt;
+        let ObserverGains { c1, c2, c3 } = self.gains;
+        let mut s = Vector3::zeros();
+        match self.kind {
+            ObserverKind::Explicit => {
+                for i in 0..3 {
+                    let x1 = self.x1[i] + dt * (self.x2[i] + c1[i] * self.e_prev[i]);
+                    let x2 = self.x2[i]
+                        + dt * (self.b[i] * (-self.mu[i] * self.x2[i] + tau_prev[i])
+                            + c2[i] * self.e_prev[i]
+                            + c3[i] * self.s_prev[i]);
+                    let e = y[i] - x1;
+                    s[i] = sign(e);
+                    self.x1[i] = x1;
+                    self.x2[i] = x2;
+                    self.e_prev[i] = e;
+                }
+                self.s_prev = s;
+            }
+            ObserverKind::Implicit => {
+                for i in 0..3 {
+                    let (g, h) = (self.g[i], self.h[i]);
+                    let w =
+                        y[i] - self.x1[i] - dt * (self.x2[i] + dt * self.b[i] * tau_prev[i]) / g;
+                    let e = if h > 0.0 && w.abs() <= h {
+                        s[i] = w / h;
+                        0.0
+                    } else {
+                        s[i] = sign(w);
+                        (w - h * s[i]) / self.big_a[i]
+                    };
+                    self.x2[i] = (self.x2[i]
+                        + dt * (self.b[i] * tau_prev[i] + c2[i] * e + c3[i] * s[i]))
+                        / g;
+                    self.x1[i] = y[i] - e;
+                    self.e_prev[i] = e;
+                }
+                self.s_prev = s;
+            }
+        }
+        s
+    }
+
+    /// Discretization in use.
+    pub fn kind(&self) -> ObserverKind {
+        self.kind
+    }
+    /// Gains in use.
+    pub fn gains(&self) -> &ObserverGains {
+        &self.gains
+    }
+    /// Position estimate xh1 (m, m, rad).
+    pub fn x1(&self) -> Vector3<f64> {
+        self.x1
+    }
+    /// Velocity estimate xh2 (m/s, m/s, rad/s).
+    pub fn x2(&self) -> Vector3<f64> {
+        self.x2
+    }
+    /// Innovation `y - xh1` of the last update (m, m, rad).
+    pub fn innovation(&self) -> Vector3<f64> {
+        self.e_prev
+    }
+    /// Sign term of the last update (dimensionless, in [-1, 1]).
+    pub fn sign_term(&self) -> Vector3<f64> {
+        self.s_prev
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A robot at rest under a constant force: the observer must hold its state.
+    #[test]
+    fn rest_is_a_fixed_point() {
+        for kind in [ObserverKind::Explicit, ObserverKind::Implicit] {
+            let mut o = Observer::new(&Robot::paper(), ObserverGains::paper(), 1e-3, kind).unwrap();
+            let y = Vector3::new(0.1, -0.2, 0.3);
+            o.reset(&y, &Vector3::zeros());
+            for _ in 0..100 {
+                let s = o.update(&y, &Vector3::zeros());
+                assert_eq!(s, Vector3::zeros());
+            }
+            assert_eq!(o.x1(), y);
+            assert_eq!(o.x2(), Vector3::zeros());
+        }
+    }
+
+    /// Implicit form, constant acceleration inside the C3 bound: the sign term settles exactly on
+    /// the equivalent value b Gamma / C3 and the position estimate equals the measurement.
+    #[test]
+    fn implicit_sign_term_settles_on_equivalent_value() {
+        let r = Robot::paper();
+        let dt = 1e-3;
+        let mut o = Observer::new(&r, ObserverGains::paper(), dt, ObserverKind::Implicit).unwrap();
+        o.reset(&Vector3::zeros(), &Vector3::zeros());
+        // A robot held at rest by a force balancing a 5 N disturbance on x: tau = -5 N.
+        let tau = Vector3::new(-5.0, 0.0, 0.0);
+        let y = Vector3::zeros();
+        let mut s = Vector3::zeros();
+        for _ in 0..20_000 {
+            s = o.update(&y, &tau);
+        }
+        let expected = 5.0 / r.inertia()[0] / 2.5;
+        assert!((s[0] - expected).abs() < 1e-12, "{s}");
+        assert!(o.x1()[0].abs() < 1e-15 && o.x2()[0].abs() < 1e-12);
+    }
+
+    #[test]
+    fn parses_kind() {
+        assert_eq!(
+            "explicit".parse::<ObserverKind>().unwrap(),
+            ObserverKind::Explicit
+        );
+        assert!("euler".parse::<ObserverKind>().is_err());
+        assert!(ObserverGains::new([1.0; 3], [1.0; 3], [-1.0, 0.0, 0.0]).is_err());
+    }
+}

@@ -1,0 +1,271 @@
+//! The paper's plant (eq. 8-9): the rigid body with parametric uncertainty and an external
+//! disturbance, integrated with sub-steps under a zero-order hold on the force.
+
+use nalgebra::Vector3;
+
+use crate::error::{finite, positive, AdrcError, Result};
+use crate::integrator::Integrator;
+use crate::model::{Robot, Uncertainty};
+
+/// External disturbance delta(t) (N, N, N m).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum Disturbance {
+    /// No disturbance.
+    #[default]
+    None,
+    /// A constant force.
+    Constant(Vector3<f64>),
+    /// Zero before `time` (s), `value` from `time` on.
+    Step { time: f64, value: Vector3<f64> },
+    /// `amplitude * sin(omega t + phase)` per axis; omega in rad/s, phase in rad.
+    Sine {
+        amplitude: Vector3<f64>,
+        omega: Vector3<f64>,
+        phase: Vector3<f64>,
+    },
+    /// Row k held over control period k; the last row held after the end.
+    Samples(Vec<Vector3<f64>>),
+}
+
+fn finite3(name: &'static str, v: &Vector3<f64>) -> Result<()> {
+    for x in v.iter() {
+        finite(name, *x)?;
+    }
+    Ok(())
+}
+
+impl Disturbance {
+    /// Checks that every parameter is finite and that `samples` is not empty.
+    ///
+    /// # Errors
+    /// [`AdrcError`] naming the parameter.
+    pub fn validate(&self) -> Result<()> {
+        match self {
+            Self::None => Ok(()),
+            Self::Constant(v) => finite3("value", v),
+            Self::Step { time, value } => {
+                finite("time", *time)?;
+                finite3("value", value)
+            }
+            Self::Sine {
+                amplitude,
+                omega,
+                phase,
+            } => {
+                finite3("amplitude", amplitude)?;
+                finite3("omega", omega)?;
+                finite3("phase", phase)
+            }
+            Self::Samples(rows) => {
+                if rows.is_empty() {
+                    return Err(AdrcError::Shape {
+                        name: "samples",
+                        expected: "at least one row of 3".into(),
+                        got: "0 rows".into(),
+                    });
+                }
+                rows.iter().try_for_each(|r| finite3("samples", r))
+            }
+        }
+    }
+
+    /// delta at time `t` (s) inside control period `k`.
+    #[inline]
+    pub fn at(&self, k: usize, t: f64) -> Vector3<f64> {
+        match self {
+            Self::None => Vector3::zeros(),
+            Self::Constant(v) => *v,
+            Self::Step { time, value } => {
+                if t >= *time {
+                    *value
+                } else {
+                    Vector3::zeros()
+                }
+            }
+            Self::Sine {
+                amplitude,
+                omega,
+                phase,
+            } => Vector3::from_fn(|i, _| amplitude[i] * (omega[i] * t + phase[i]).sin()),
+            Self::Samples(rows) => rows[k.min(rows.len() - 1)],
+        }
+    }
+}
+
+/// A plant the closed-loop simulation can drive: measured pose out, generalized force in.
+pub trait Plant {
+    /// Puts the plant at pose `q0` (m, m, rad) with velocity `v0`.
+    fn reset(&mut self, q0: &Vector3<f64>, v0: &Vector3<f64>);
+    /// Pose (m, m, rad) at the current time.
+    fn pose(&self) -> Vector3<f64>;
+    /// Velocity (m/s, m/s, rad/s) at the current time.
+    fn velocity(&self) -> Vector3<f64>;
+    /// The lumped disturbance Gamma (N, N, N m) of eq. 9 at the start of period `k` under `tau`.
+    fn lumped_disturbance(&self, k: usize, tau: &Vector3<f64>) -> Vector3<f64>;
+    /// Advances over control period `k` with the force `tau` held.
+    fn advance(&mut self, k: usize, tau: &Vector3<f64>);
+}
+
+/// Configuration of [`PaperPlant`] besides the robot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PaperPlantConfig {
+    pub uncertainty: Uncertainty,
+    pub disturbance: Disturbance,
+    pub integrator: Integrator,
+    /// Sub-steps per control period (>= 1).
+    pub substeps: usize,
+}
+
+impl Default for PaperPlantConfig {
+    fn default() -> Self {
+        Self {
+            uncertainty: Uncertainty::default(),
+            disturbance: Disturbance::None,
+            integrator: Integrator::Rk4,
+            substeps: 10,
+        }
+    }
+}
+
+/// The plant of eq. 8: `(M + dM) qdd + (mu + dmu) qd = tau + delta(t)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PaperPlant {
+    config: PaperPlantConfig,
+    dt: f64,
+    h: f64,
+    m_true: Vector3<f64>,
+    mu_true: Vector3<f64>,
+    q: Vector3<f64>,
+    qd: Vector3<f64>,
+}
+
+impl PaperPlant {
+    /// A plant of `robot` for control period `dt` (s), at rest at the origin.
+    ///
+    /// # Errors
+    /// `dt` not finite and positive, `substeps` zero, or an invalid disturbance.
+    pub fn new(robot: &Robot, config: PaperPlantConfig, dt: f64) -> Result<Self> {
+        positive("dt", dt)?;
+        if config.substeps == 0 {
+            return Err(AdrcError::NonPositive {
+                name: "substeps",
+                value: 0.0,
+            });
+        }
+        config.disturbance.validate()?;
+        let m_true = robot.inertia() + config.uncertainty.dm;
+        let mu_true = robot.friction() + config.uncertainty.dmu;
+        Ok(Self {
+            h: dt / config.substeps as f64,
+            dt,
+            m_true,
+            mu_true,
+            config,
+            q: Vector3::zeros(),
+            qd: Vector3::zeros(),
+        })
+    }
+
+    /// True acceleration under `tau` at time `t` in period `k`.
+    #[inline]
+    fn accel(&self, k: usize, t: f64, qd: &Vector3<f64>, tau: &Vector3<f64>) -> Vector3<f64> {
+        (tau + self.config.disturbance.at(k, t) - self.mu_true.component_mul(qd))
+            .component_div(&self.m_true)
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &PaperPlantConfig {
+        &self.config
+    }
+}
+
+impl Plant for PaperPlant {
+    fn reset(&mut self, q0: &Vector3<f64>, v0: &Vector3<f64>) {
+        self.q = *q0;
+        self.qd = *v0;
+    }
+
+    fn pose(&self) -> Vector3<f64> {
+        self.q
+    }
+
+    fn velocity(&self) -> Vector3<f64> {
+        self.qd
+    }
+
+    fn lumped_disturbance(&self, k: usize, tau: &Vector3<f64>) -> Vector3<f64> {
+        let t = k as f64 * self.dt;
+        let qdd = self.accel(k, t, &self.qd, tau);
+        let u = &self.config.uncertainty;
+        self.config.disturbance.at(k, t) - u.dm.component_mul(&qdd) - u.dmu.component_mul(&self.qd)
+    }
+
+    fn advance(&mut self, k: usize, tau: &Vector3<f64>) {
+        let (mut q, mut qd) = (self.q, self.qd);
+        let t0 = k as f64 * self.dt;
+        for j in 0..self.config.substeps {
+            let t = t0 + j as f64 * self.h;
+            self.config
+                .integrator
+                .step(t, self.h, &mut q, &mut qd, |t, _, v| {
+                    self.accel(k, t, v, tau)
+                });
+        }
+        self.q = q;
+        self.qd = qd;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// From rest under a constant force F the exact velocity is (F/mu)(1 - exp(-mu t / M)).
+    #[test]
+    fn matches_first_order_velocity_solution() {
+        let robot = Robot::paper();
+        let dt = 1e-3;
+        let mut p = PaperPlant::new(&robot, PaperPlantConfig::default(), dt).unwrap();
+        p.reset(&Vector3::zeros(), &Vector3::zeros());
+        let tau = Vector3::new(1.0, -2.0, 0.1);
+        for k in 0..1000 {
+            p.advance(k, &tau);
+        }
+        let (m, mu) = (robot.inertia(), robot.friction());
+        for i in 0..3 {
+            let v = tau[i] / mu[i] * (1.0 - (-mu[i] / m[i] * 1.0).exp());
+            assert!((p.velocity()[i] - v).abs() < 1e-10, "axis {i}");
+        }
+    }
+
+    #[test]
+    fn lumped_disturbance_of_mass_error() {
+        let robot = Robot::paper();
+        let unc = Uncertainty::new(&robot, [1.0, 0.0, 0.0], [0.0; 3]).unwrap();
+        let cfg = PaperPlantConfig {
+            uncertainty: unc,
+            disturbance: Disturbance::Constant(Vector3::new(5.0, 0.0, 0.0)),
+            ..Default::default()
+        };
+        let p = PaperPlant::new(&robot, cfg, 1e-3).unwrap();
+        // At rest: qdd = (tau + 5) / 6, Gamma = 5 - 1 * qdd.
+        let g = p.lumped_disturbance(0, &Vector3::new(1.0, 0.0, 0.0));
+        assert!((g[0] - (5.0 - 1.0)).abs() < 1e-14);
+    }
+
+    #[test]
+    fn disturbance_kinds() {
+        let s = Disturbance::Step {
+            time: 0.5,
+            value: Vector3::new(1.0, 2.0, 3.0),
+        };
+        assert_eq!(s.at(0, 0.49), Vector3::zeros());
+        assert_eq!(s.at(0, 0.5), Vector3::new(1.0, 2.0, 3.0));
+        let rows = Disturbance::Samples(vec![Vector3::repeat(1.0), Vector3::repeat(2.0)]);
+        assert_eq!(rows.at(5, 0.0), Vector3::repeat(2.0));
+        assert!(Disturbance::Samples(vec![]).validate().is_err());
+        assert!(Disturbance::Constant(Vector3::new(f64::NAN, 0.0, 0.0))
+            .validate()
+            .is_err());
+    }
+}

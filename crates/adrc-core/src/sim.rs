@@ -1,0 +1,155 @@
+//! Closed-loop simulation: controller + observer + filter + plant over N control periods.
+//! See `docs/model.md`, section 8.
+
+use nalgebra::Vector3;
+
+use crate::controller::Controller;
+use crate::error::{finite, AdrcError, Result};
+use crate::plant::Plant;
+
+/// A reference trajectory as three row-major `N x 3` arrays (position, velocity, acceleration).
+#[derive(Debug, Clone, Copy)]
+pub struct Reference<'a> {
+    pos: &'a [f64],
+    vel: &'a [f64],
+    acc: &'a [f64],
+}
+
+impl<'a> Reference<'a> {
+    /// Validates shapes (equal lengths, a multiple of 3, at least one row) and finiteness.
+    ///
+    /// # Errors
+    /// [`AdrcError::Shape`] or [`AdrcError::NonFinite`] naming the array.
+    pub fn new(pos: &'a [f64], vel: &'a [f64], acc: &'a [f64]) -> Result<Self> {
+        if pos.is_empty() || pos.len() % 3 != 0 {
+            return Err(AdrcError::Shape {
+                name: "pos",
+                expected: "shape (N, 3) with N >= 1".into(),
+                got: format!("{} values", pos.len()),
+            });
+        }
+        for (name, a) in [("vel", vel), ("acc", acc)] {
+            if a.len() != pos.len() {
+                return Err(AdrcError::Shape {
+                    name,
+                    expected: format!("shape ({}, 3) like pos", pos.len() / 3),
+                    got: format!("{} values", a.len()),
+                });
+            }
+        }
+        for (name, a) in [("pos", pos), ("vel", vel), ("acc", acc)] {
+            for &x in a {
+                finite(name, x)?;
+            }
+        }
+        Ok(Self { pos, vel, acc })
+    }
+
+    /// Number of rows N.
+    pub fn len(&self) -> usize {
+        self.pos.len() / 3
+    }
+
+    /// Always false: a reference has at least one row.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    #[inline]
+    fn row(a: &[f64], k: usize) -> Vector3<f64> {
+        Vector3::new(a[3 * k], a[3 * k + 1], a[3 * k + 2])
+    }
+}
+
+/// Everything a simulation records, each `N x 3` array row-major in a flat vector.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SimResult {
+    /// t_k = k dt (s), N values.
+    pub time: Vec<f64>,
+    /// Pose q_k (m, m, rad).
+    pub pose: Vec<f64>,
+    /// Velocity (m/s, m/s, rad/s).
+    pub velocity: Vec<f64>,
+    /// Generalized force tau_k (N, N, N m).
+    pub tau: Vec<f64>,
+    /// True lumped disturbance Gamma_k (N, N, N m).
+    pub gamma: Vec<f64>,
+    /// Estimate Gamma_hat_k (N, N, N m).
+    pub gamma_hat: Vec<f64>,
+    /// Observer position estimate after step k (m, m, rad).
+    pub x1_hat: Vec<f64>,
+    /// Observer velocity estimate after step k (m/s, m/s, rad/s).
+    pub x2_hat: Vec<f64>,
+    /// Sign term s_k, the filter input (dimensionless).
+    pub observer_input: Vec<f64>,
+}
+
+impl SimResult {
+    fn with_capacity(n: usize) -> Self {
+        let v = || Vec::with_capacity(3 * n);
+        Self {
+            time: Vec::with_capacity(n),
+            pose: v(),
+            velocity: v(),
+            tau: v(),
+            gamma: v(),
+            gamma_hat: v(),
+            x1_hat: v(),
+            x2_hat: v(),
+            observer_input: v(),
+        }
+    }
+}
+
+fn push3(out: &mut Vec<f64>, v: &Vector3<f64>) {
+    out.extend_from_slice(v.as_slice());
+}
+
+/// Runs `controller` (a copy: the argument is left untouched) against `plant` over the reference.
+/// The plant and the controller start at `q0` (default: the first reference position), at rest.
+///
+/// # Errors
+/// `q0` not finite.
+pub fn simulate<P: Plant>(
+    controller: &Controller,
+    plant: &mut P,
+    reference: &Reference<'_>,
+    q0: Option<[f64; 3]>,
+) -> Result<SimResult> {
+    let n = reference.len();
+    let q0 = match q0 {
+        Some(q) => {
+            for x in q {
+                finite("q0", x)?;
+            }
+            Vector3::from(q)
+        }
+        None => Reference::row(reference.pos, 0),
+    };
+    let mut ctrl = *controller;
+    let zero = Vector3::zeros();
+    ctrl.reset(&q0, &zero);
+    plant.reset(&q0, &zero);
+    let dt = ctrl.options().dt;
+    let mut out = SimResult::with_capacity(n);
+    for k in 0..n {
+        let y = plant.pose();
+        let tau = ctrl.step(
+            &y,
+            &Reference::row(reference.pos, k),
+            &Reference::row(reference.vel, k),
+            &Reference::row(reference.acc, k),
+        );
+        out.time.push(k as f64 * dt);
+        push3(&mut out.pose, &y);
+        push3(&mut out.velocity, &plant.velocity());
+        push3(&mut out.tau, &tau);
+        push3(&mut out.gamma, &plant.lumped_disturbance(k, &tau));
+        push3(&mut out.gamma_hat, &ctrl.disturbance());
+        push3(&mut out.x1_hat, &ctrl.observer().x1());
+        push3(&mut out.x2_hat, &ctrl.observer().x2());
+        push3(&mut out.observer_input, &ctrl.observer().sign_term());
+        plant.advance(k, &tau);
+    }
+    Ok(out)
+}

@@ -1,0 +1,159 @@
+//! Conversions between Python values and the core's fixed-size vectors and flat arrays.
+//! Every conversion validates shape, type and finiteness and names the argument in its error.
+
+use nalgebra::Vector3;
+use numpy::{PyArray1, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::{PyFloat, PyInt, PyString};
+
+use crate::errors::{core, shape, type_error};
+
+fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into())
+}
+
+/// A finite float from a Python number (bool and str rejected).
+pub fn scalar(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<f64> {
+    if obj.is_instance_of::<pyo3::types::PyBool>() || obj.is_instance_of::<PyString>() {
+        return Err(type_error(name, "a real number", type_name(obj)));
+    }
+    let x: f64 = obj
+        .extract()
+        .map_err(|_| type_error(name, "a real number", type_name(obj)))?;
+    core(adrc_core::error::finite(name, x))
+}
+
+/// A finite float; `None` gives `default`.
+pub fn scalar_or(
+    obj: Option<&Bound<'_, PyAny>>,
+    name: &'static str,
+    default: f64,
+) -> PyResult<f64> {
+    match obj {
+        Some(o) if !o.is_none() => scalar(o, name),
+        _ => Ok(default),
+    }
+}
+
+/// `N` finite floats from a 1-D numpy array or a sequence of numbers.
+pub fn vec_n<const N: usize>(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<[f64; N]> {
+    let mut out = [0.0; N];
+    if let Ok(arr) = obj.cast::<PyArray1<f64>>() {
+        // Fast path: a float64 vector, contiguous or not.
+        let ro = arr.readonly();
+        let view = ro.as_array();
+        if view.len() != N {
+            return Err(shape(
+                name,
+                &format!("shape ({N},)"),
+                format!("shape ({},)", view.len()),
+            ));
+        }
+        for (o, x) in out.iter_mut().zip(view.iter()) {
+            *o = *x;
+        }
+    } else {
+        if let Ok(arr) = obj.cast::<PyUntypedArray>() {
+            if arr.ndim() != 1 || arr.len() != N {
+                return Err(shape(
+                    name,
+                    &format!("shape ({N},)"),
+                    format!("shape {:?}", arr.shape()),
+                ));
+            }
+        }
+        if obj.is_instance_of::<PyString>()
+            || obj.is_instance_of::<PyFloat>()
+            || obj.is_instance_of::<PyInt>()
+        {
+            return Err(type_error(
+                name,
+                &format!("a sequence of {N} numbers"),
+                type_name(obj),
+            ));
+        }
+        let len = obj
+            .len()
+            .map_err(|_| type_error(name, &format!("a sequence of {N} numbers"), type_name(obj)))?;
+        if len != N {
+            return Err(shape(name, &format!("length {N}"), format!("length {len}")));
+        }
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = scalar(&obj.get_item(i)?, name)?;
+        }
+    }
+    for x in out {
+        core(adrc_core::error::finite(name, x))?;
+    }
+    Ok(out)
+}
+
+/// A 3-vector; `None` gives `default`.
+pub fn vec3_or(
+    obj: Option<&Bound<'_, PyAny>>,
+    name: &'static str,
+    default: [f64; 3],
+) -> PyResult<Vector3<f64>> {
+    match obj {
+        None => Ok(Vector3::from(default)),
+        Some(o) if o.is_none() => Ok(Vector3::from(default)),
+        Some(o) => Ok(Vector3::from(vec_n::<3>(o, name)?)),
+    }
+}
+
+/// A 3-vector from a number (repeated on every axis) or a sequence of 3.
+pub fn per_axis(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<[f64; 3]> {
+    if obj.is_instance_of::<PyFloat>() || obj.is_instance_of::<PyInt>() {
+        let x = scalar(obj, name)?;
+        Ok([x; 3])
+    } else {
+        vec_n::<3>(obj, name)
+    }
+}
+
+/// An `(N, 3)` float64 array, row-major, validated (numpy converts lists and other dtypes).
+pub fn rows3(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<f64>> {
+    let np = py.import("numpy")?;
+    let arr = np
+        .call_method1("ascontiguousarray", (obj, "float64"))
+        .map_err(|e| {
+            type_error(
+                name,
+                "an array of numbers of shape (N, 3)",
+                e.value(py).to_string(),
+            )
+        })?;
+    let arr = arr.cast_into::<PyUntypedArray>()?;
+    let sh = arr.shape().to_vec();
+    if sh.len() != 2 || sh[1] != 3 || sh[0] == 0 {
+        return Err(shape(
+            name,
+            "shape (N, 3) with N >= 1",
+            format!("shape {sh:?}"),
+        ));
+    }
+    let arr = arr.cast_into::<numpy::PyArray2<f64>>()?;
+    let ro = arr.readonly();
+    let data = ro
+        .as_slice()
+        .map(<[f64]>::to_vec)
+        .map_err(|e| shape(name, "contiguous data", e))?;
+    for &x in &data {
+        core(adrc_core::error::finite(name, x))?;
+    }
+    Ok(data)
+}
+
+/// A new 1-D float64 array.
+pub fn array<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_slice(py, v)
+}
+
+/// A flat row-major vector as a new `(N, 3)` array (moves the data).
+pub fn array_n3(py: Python<'_>, v: Vec<f64>) -> PyResult<Bound<'_, PyAny>> {
+    let n = v.len() / 3;
+    Ok(PyArray1::from_vec(py, v).reshape([n, 3])?.into_any())
+}

@@ -1,0 +1,46 @@
+//! Maps the core's [`AdrcError`] to the package's Python exceptions, variant by variant.
+
+use adrc_core::AdrcError;
+use pyo3::prelude::*;
+
+pyo3::import_exception!(mecanum_adrc.exceptions, InvalidParameterError);
+pyo3::import_exception!(mecanum_adrc.exceptions, ShapeError);
+pyo3::import_exception!(mecanum_adrc.exceptions, InvalidTypeError);
+
+/// Newtype so that `?` turns a core error into the right Python exception.
+pub struct PyAdrcError(pub AdrcError);
+
+impl From<AdrcError> for PyAdrcError {
+    fn from(e: AdrcError) -> Self {
+        Self(e)
+    }
+}
+
+impl From<PyAdrcError> for PyErr {
+    fn from(e: PyAdrcError) -> Self {
+        let msg = e.0.to_string();
+        match e.0 {
+            AdrcError::Shape { .. } => ShapeError::new_err(msg),
+            AdrcError::NonFinite { .. }
+            | AdrcError::NonPositive { .. }
+            | AdrcError::Negative { .. }
+            | AdrcError::OutOfRange { .. }
+            | AdrcError::UnknownOption { .. } => InvalidParameterError::new_err(msg),
+        }
+    }
+}
+
+/// Converts a core result.
+pub fn core<T>(r: adrc_core::Result<T>) -> PyResult<T> {
+    r.map_err(|e| PyAdrcError(e).into())
+}
+
+/// A `ShapeError` naming the argument.
+pub fn shape(name: &str, expected: &str, got: impl std::fmt::Display) -> PyErr {
+    ShapeError::new_err(format!("{name} must have {expected}, got {got}"))
+}
+
+/// An `InvalidTypeError` naming the argument.
+pub fn type_error(name: &str, expected: &str, got: impl std::fmt::Display) -> PyErr {
+    InvalidTypeError::new_err(format!("{name} must be {expected}, got {got}"))
+}

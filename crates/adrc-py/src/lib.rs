@@ -1,0 +1,23 @@
+//! Python bindings of `adrc-core` (module `mecanum_adrc._core`). Conversion and validation only:
+//! the mathematics lives in the core crate.
+
+use pyo3::prelude::*;
+
+mod control;
+mod convert;
+mod errors;
+mod plant;
+mod types;
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<types::PyRobot>()?;
+    m.add_class::<types::PyGains>()?;
+    m.add_class::<types::PyKinematics>()?;
+    m.add_class::<control::PyController>()?;
+    m.add_class::<plant::PyDisturbance>()?;
+    m.add_class::<plant::PyPaperPlant>()?;
+    m.add_function(wrap_pyfunction!(plant::simulate, m)?)?;
+    Ok(())
+}

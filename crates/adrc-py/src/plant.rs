@@ -1,0 +1,270 @@
+//! `Disturbance`, `PaperPlant` and the closed-loop `simulate`.
+
+use adrc_core::{
+    Disturbance, Integrator, PaperPlant, PaperPlantConfig, Plant, Reference, Robot, Uncertainty,
+};
+use nalgebra::Vector3;
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::control::PyController;
+use crate::convert::{array, array_n3, per_axis, rows3, scalar, vec3_or, vec_n};
+use crate::errors::{core, InvalidParameterError};
+use crate::types::PyRobot;
+
+/// External disturbance delta(t) (N, N, N m).
+#[pyclass(name = "Disturbance", module = "mecanum_adrc._core", frozen)]
+#[derive(Clone)]
+pub struct PyDisturbance {
+    pub inner: Disturbance,
+}
+
+#[pymethods]
+impl PyDisturbance {
+    /// No disturbance.
+    #[staticmethod]
+    fn none() -> Self {
+        Self {
+            inner: Disturbance::None,
+        }
+    }
+    /// A constant force `value` (N, N, N m).
+    #[staticmethod]
+    fn constant(value: &Bound<'_, PyAny>) -> PyResult<Self> {
+        Ok(Self {
+            inner: Disturbance::Constant(per_axis(value, "value")?.into()),
+        })
+    }
+    /// `value` (N, N, N m) from `time` (s) on, zero before.
+    #[staticmethod]
+    fn step(time: &Bound<'_, PyAny>, value: &Bound<'_, PyAny>) -> PyResult<Self> {
+        Ok(Self {
+            inner: Disturbance::Step {
+                time: scalar(time, "time")?,
+                value: per_axis(value, "value")?.into(),
+            },
+        })
+    }
+    /// `amplitude * sin(omega t + phase)` per axis (N; rad/s; rad).
+    #[staticmethod]
+    #[pyo3(signature = (amplitude, omega, phase=None))]
+    fn sine(
+        amplitude: &Bound<'_, PyAny>,
+        omega: &Bound<'_, PyAny>,
+        phase: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let phase = match phase {
+            Some(p) if !p.is_none() => per_axis(p, "phase")?,
+            _ => [0.0; 3],
+        };
+        Ok(Self {
+            inner: Disturbance::Sine {
+                amplitude: per_axis(amplitude, "amplitude")?.into(),
+                omega: per_axis(omega, "omega")?.into(),
+                phase: phase.into(),
+            },
+        })
+    }
+    /// Row k of an (N, 3) array held over control period k; the last row after the end.
+    #[staticmethod]
+    fn samples(py: Python<'_>, values: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let flat = rows3(py, values, "values")?;
+        let rows = flat
+            .chunks_exact(3)
+            .map(|c| Vector3::new(c[0], c[1], c[2]))
+            .collect();
+        Ok(Self {
+            inner: Disturbance::Samples(rows),
+        })
+    }
+
+    /// Kind name: none, constant, step, sine or samples.
+    #[getter]
+    fn kind(&self) -> &'static str {
+        match self.inner {
+            Disturbance::None => "none",
+            Disturbance::Constant(_) => "constant",
+            Disturbance::Step { .. } => "step",
+            Disturbance::Sine { .. } => "sine",
+            Disturbance::Samples(_) => "samples",
+        }
+    }
+
+    /// delta (N, N, N m) at time `t` (s) in control period `k`.
+    #[pyo3(signature = (t, k=0))]
+    fn at<'py>(&self, py: Python<'py>, t: f64, k: usize) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.inner.at(k, t).as_slice())
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Disturbance.{}(...)", self.kind())
+    }
+}
+
+/// The paper's plant (eq. 8) with parametric uncertainty and a disturbance.
+#[pyclass(name = "PaperPlant", module = "mecanum_adrc._core")]
+#[derive(Clone)]
+pub struct PyPaperPlant {
+    robot: Robot,
+    inner: PaperPlant,
+    dt: f64,
+    k: usize,
+}
+
+#[pymethods]
+impl PyPaperPlant {
+    #[new]
+    #[pyo3(signature = (robot=None, *, dt=1e-3, mass_error=None, friction_error=None,
+        disturbance=None, integrator="rk4", substeps=10))]
+    fn new(
+        robot: Option<PyRef<'_, PyRobot>>,
+        dt: f64,
+        mass_error: Option<&Bound<'_, PyAny>>,
+        friction_error: Option<&Bound<'_, PyAny>>,
+        disturbance: Option<PyRef<'_, PyDisturbance>>,
+        integrator: &str,
+        substeps: i64,
+    ) -> PyResult<Self> {
+        let robot = robot.map(|r| r.inner).unwrap_or_else(Robot::paper);
+        let dm = vec3_or(mass_error, "mass_error", [0.0; 3])?;
+        let dmu = vec3_or(friction_error, "friction_error", [0.0; 3])?;
+        if substeps < 1 {
+            return Err(InvalidParameterError::new_err(format!(
+                "substeps must be >= 1, got {substeps}"
+            )));
+        }
+        let config = PaperPlantConfig {
+            uncertainty: core(Uncertainty::new(&robot, dm.into(), dmu.into()))?,
+            disturbance: disturbance.map(|d| d.inner.clone()).unwrap_or_default(),
+            integrator: core(integrator.parse::<Integrator>())?,
+            substeps: substeps as usize,
+        };
+        let inner = core(PaperPlant::new(&robot, config, dt))?;
+        Ok(Self {
+            robot,
+            inner,
+            dt,
+            k: 0,
+        })
+    }
+
+    /// Pose q0 (m, m, rad) and velocity v0 (default 0); time back to 0.
+    #[pyo3(signature = (q0=None, v0=None))]
+    fn reset(
+        &mut self,
+        q0: Option<&Bound<'_, PyAny>>,
+        v0: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let q0 = vec3_or(q0, "q0", [0.0; 3])?;
+        let v0 = vec3_or(v0, "v0", [0.0; 3])?;
+        self.inner.reset(&q0, &v0);
+        self.k = 0;
+        Ok(())
+    }
+
+    /// Advances one control period with `tau` (N, N, N m) held.
+    fn advance(&mut self, tau: &Bound<'_, PyAny>) -> PyResult<()> {
+        let tau = Vector3::from(vec_n::<3>(tau, "tau")?);
+        self.inner.advance(self.k, &tau);
+        self.k += 1;
+        Ok(())
+    }
+
+    /// True lumped disturbance Gamma (N, N, N m) at the current time under `tau`.
+    fn lumped_disturbance<'py>(
+        &self,
+        py: Python<'py>,
+        tau: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let tau = Vector3::from(vec_n::<3>(tau, "tau")?);
+        Ok(array(
+            py,
+            self.inner.lumped_disturbance(self.k, &tau).as_slice(),
+        ))
+    }
+
+    #[getter]
+    fn pose<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.inner.pose().as_slice())
+    }
+    #[getter]
+    fn velocity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.inner.velocity().as_slice())
+    }
+    #[getter]
+    fn time(&self) -> f64 {
+        self.k as f64 * self.dt
+    }
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+    #[getter]
+    fn robot(&self) -> PyRobot {
+        PyRobot { inner: self.robot }
+    }
+    #[getter]
+    fn integrator(&self) -> &'static str {
+        self.inner.config().integrator.name()
+    }
+    #[getter]
+    fn substeps(&self) -> usize {
+        self.inner.config().substeps
+    }
+}
+
+/// Closed-loop simulation (GIL released). Returns a dict of arrays; see `mecanum_adrc.simulate`.
+#[pyfunction]
+#[pyo3(signature = (controller, plant, pos, vel, acc, q0=None))]
+pub fn simulate<'py>(
+    py: Python<'py>,
+    controller: PyRef<'_, PyController>,
+    plant: PyRef<'_, PyPaperPlant>,
+    pos: &Bound<'py, PyAny>,
+    vel: &Bound<'py, PyAny>,
+    acc: &Bound<'py, PyAny>,
+    q0: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let ctrl = controller.inner;
+    if (plant.dt - ctrl.options().dt).abs() > 1e-15 * ctrl.options().dt {
+        return Err(InvalidParameterError::new_err(format!(
+            "plant.dt must equal controller.dt = {}, got {}",
+            ctrl.options().dt,
+            plant.dt
+        )));
+    }
+    let (p, v, a) = (
+        rows3(py, pos, "pos")?,
+        rows3(py, vel, "vel")?,
+        rows3(py, acc, "acc")?,
+    );
+    let q0 = match q0 {
+        Some(q) if !q.is_none() => Some(vec_n::<3>(q, "q0")?),
+        _ => None,
+    };
+    let mut inner = plant.inner.clone();
+    let result = py.detach(|| -> adrc_core::Result<_> {
+        let reference = Reference::new(&p, &v, &a)?;
+        adrc_core::simulate(&ctrl, &mut inner, &reference, q0)
+    });
+    let r = core(result)?;
+    let out = PyDict::new(py);
+    out.set_item("time", PyArray1::from_vec(py, r.time))?;
+    for (name, data) in [
+        ("pose", r.pose),
+        ("velocity", r.velocity),
+        ("tau", r.tau),
+        ("gamma", r.gamma),
+        ("gamma_hat", r.gamma_hat),
+        ("x1_hat", r.x1_hat),
+        ("x2_hat", r.x2_hat),
+        ("observer_input", r.observer_input),
+    ] {
+        out.set_item(name, array_n3(py, data)?)?;
+    }
+    for (name, data) in [("pos_ref", p), ("vel_ref", v), ("acc_ref", a)] {
+        out.set_item(name, array_n3(py, data)?)?;
+    }
+    Ok(out)
+}

@@ -1,0 +1,45 @@
+"""mecanum-adrc: Active Disturbance Rejection Control for Mecanum-wheeled robots.
+
+The observer, filter, controller and plant run in Rust (``mecanum_adrc._core``); this package adds
+configuration, motion profiles and analysis. Units: m, rad, s, kg, N, N m.
+
+Example
+-------
+>>> import numpy as np
+>>> from mecanum_adrc import Controller
+>>> ctrl = Controller()                      # the paper's robot and gains, dt = 1 ms
+>>> ctrl.reset([0.0, 0.0, 0.0])
+>>> tau = ctrl.step([0.0, 0.0, 0.0], [-0.1, 0.1, 0.0])
+>>> bool(tau[0] < 0 < tau[1])
+True
+"""
+
+from __future__ import annotations
+
+from ._core import (
+    Controller,
+    Disturbance,
+    Gains,
+    Kinematics,
+    PaperPlant,
+    Robot,
+    __version__,
+)
+from .exceptions import InvalidParameterError, InvalidTypeError, MecanumAdrcError, ShapeError
+from .simulation import SimulationResult, simulate
+
+__all__ = [
+    "Controller",
+    "Disturbance",
+    "Gains",
+    "InvalidParameterError",
+    "InvalidTypeError",
+    "Kinematics",
+    "MecanumAdrcError",
+    "PaperPlant",
+    "Robot",
+    "ShapeError",
+    "SimulationResult",
+    "__version__",
+    "simulate",
+]
