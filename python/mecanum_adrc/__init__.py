@@ -17,6 +17,7 @@ True
 from __future__ import annotations
 
 from ._core import (
+    Butterworth,
     Controller,
     Disturbance,
     Gains,
@@ -29,6 +30,7 @@ from .exceptions import InvalidParameterError, InvalidTypeError, MecanumAdrcErro
 from .simulation import SimulationResult, simulate
 
 __all__ = [
+    "Butterworth",
     "Controller",
     "Disturbance",
     "Gains",

@@ -1,8 +1,8 @@
 """Exceptions raised by mecanum-adrc.
 
-Every error the package raises on purpose derives from :class:`MecanumAdrcError`. Bad values and
-bad shapes are also :class:`ValueError`, wrong types also :class:`TypeError`, so code that catches the
-builtin exceptions keeps working.
+Every error the package raises on purpose derives from :class:`MecanumAdrcError`. Bad values
+and bad shapes are also :class:`ValueError`, wrong types also :class:`TypeError`, so code that
+catches the builtin exceptions keeps working.
 """
 
 from __future__ import annotations

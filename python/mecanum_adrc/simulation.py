@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-from typing import Optional
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -64,10 +63,10 @@ def simulate(
     controller: _core.Controller,
     plant: _core.PaperPlant,
     pos: ArrayLike,
-    vel: Optional[ArrayLike] = None,
-    acc: Optional[ArrayLike] = None,
+    vel: ArrayLike | None = None,
+    acc: ArrayLike | None = None,
     *,
-    q0: Optional[ArrayLike] = None,
+    q0: ArrayLike | None = None,
 ) -> SimulationResult:
     """Run ``controller`` against ``plant`` over a sampled reference, in Rust with the GIL released.
 

@@ -19,7 +19,7 @@ pub struct PyController {
 #[pymethods]
 impl PyController {
     #[new]
-    #[pyo3(signature = (robot=None, gains=None, dt=ControllerOptions::DEFAULT_DT, *, observer="implicit", rejection=true))]
+    #[pyo3(signature = (robot=None, gains=None, dt=1e-3, *, observer="implicit", rejection=true))]
     fn new(
         robot: Option<PyRef<'_, PyRobot>>,
         gains: Option<PyRef<'_, PyGains>>,

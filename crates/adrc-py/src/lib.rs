@@ -6,6 +6,7 @@ use pyo3::prelude::*;
 mod control;
 mod convert;
 mod errors;
+mod filter;
 mod plant;
 mod types;
 
@@ -15,6 +16,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<types::PyRobot>()?;
     m.add_class::<types::PyGains>()?;
     m.add_class::<types::PyKinematics>()?;
+    m.add_class::<filter::PyButterworth>()?;
     m.add_class::<control::PyController>()?;
     m.add_class::<plant::PyDisturbance>()?;
     m.add_class::<plant::PyPaperPlant>()?;
