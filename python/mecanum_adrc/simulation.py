@@ -34,6 +34,13 @@ class SimulationResult:
         Observer estimates after step k (m, m, rad; m/s, m/s, rad/s).
     observer_input : ndarray, shape (N, 3)
         Sign term s_k fed to the Butterworth filter (dimensionless, in [-1, 1]).
+    measured : ndarray, shape (N, 3)
+        Measurement y_k the controller received (m, m, rad); equals ``pose`` for an exact sensor.
+    applied : ndarray, shape (N, 3)
+        Generalized force the actuators delivered (N, N, N m); equals ``tau`` without saturation.
+    wheel_voltage, wheel_current, wheel_slip : ndarray, shape (N, 4), or None
+        Armature voltage (V), current (A) and slip speed (m/s) per wheel (front_left,
+        front_right, rear_left, rear_right), for plants that model their wheels; else None.
     """
 
     time: Array
@@ -48,6 +55,11 @@ class SimulationResult:
     x1_hat: Array
     x2_hat: Array
     observer_input: Array
+    measured: Array
+    applied: Array
+    wheel_voltage: Array | None = None
+    wheel_current: Array | None = None
+    wheel_slip: Array | None = None
 
     @property
     def error(self) -> Array:
@@ -55,8 +67,10 @@ class SimulationResult:
         return self.pose - self.pos_ref
 
     def to_dict(self) -> dict[str, Array]:
-        """The arrays by name (a dict of ndarrays, for DataFrames and ``np.savez``)."""
-        return {f.name: getattr(self, f.name) for f in fields(self)}
+        """The arrays by name (a dict of ndarrays, for DataFrames and ``np.savez``); signals the
+        plant does not have (None) are left out."""
+        items = ((f.name, getattr(self, f.name)) for f in fields(self))
+        return {name: value for name, value in items if value is not None}
 
 
 def simulate(

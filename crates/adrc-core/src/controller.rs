@@ -209,6 +209,14 @@ impl Controller {
         Ok(self.step(y, pos_ref, vel_ref, acc_ref))
     }
 
+    /// Tells the observer which force was actually applied over the period that the last `step`
+    /// started, when it differs from the one returned (actuator saturation, rate limits):
+    /// anti-windup. Call it after `step` and before the next one.
+    #[inline]
+    pub fn set_applied_force(&mut self, tau: &Vector3<f64>) {
+        self.tau_prev = *tau;
+    }
+
     /// The robot model in use.
     pub fn robot(&self) -> &Robot {
         &self.robot
@@ -233,7 +241,8 @@ impl Controller {
     pub fn filter_output(&self) -> Vector3<f64> {
         self.filter_output
     }
-    /// Force returned by the last step (N, N, N m).
+    /// Force the observer takes as applied over the current period (N, N, N m): the last `step`'s
+    /// output, or what [`Self::set_applied_force`] set.
     pub fn last_force(&self) -> Vector3<f64> {
         self.tau_prev
     }

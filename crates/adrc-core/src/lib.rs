@@ -37,5 +37,5 @@ pub use integrator::Integrator;
 pub use kinematics::{body_to_world, rotation, world_to_body, Kinematics, WHEEL_NAMES};
 pub use model::{Robot, Uncertainty};
 pub use observer::{sign, Observer, ObserverGains, ObserverKind};
-pub use plant::{Disturbance, PaperPlant, PaperPlantConfig, Plant};
+pub use plant::{Disturbance, PaperPlant, PaperPlantConfig, Plant, WheelSignals};
 pub use sim::{simulate, Reference, SimResult};

@@ -92,7 +92,20 @@ impl Disturbance {
     }
 }
 
+/// Wheel-level signals of a plant that models its wheels, over the last control period.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WheelSignals {
+    /// Armature voltage per wheel (V), after saturation.
+    pub voltage: [f64; 4],
+    /// Armature current per wheel (A).
+    pub current: [f64; 4],
+    /// Slip speed of the contact patch along the traction direction per wheel (m/s).
+    pub slip: [f64; 4],
+}
+
 /// A plant the closed-loop simulation can drive: measured pose out, generalized force in.
+///
+/// Wheel order wherever four values appear: front_left, front_right, rear_left, rear_right.
 pub trait Plant {
     /// Puts the plant at pose `q0` (m, m, rad) with velocity `v0`.
     fn reset(&mut self, q0: &Vector3<f64>, v0: &Vector3<f64>);
@@ -102,8 +115,19 @@ pub trait Plant {
     fn velocity(&self) -> Vector3<f64>;
     /// The lumped disturbance Gamma (N, N, N m) of eq. 9 at the start of period `k` under `tau`.
     fn lumped_disturbance(&self, k: usize, tau: &Vector3<f64>) -> Vector3<f64>;
-    /// Advances over control period `k` with the force `tau` held.
-    fn advance(&mut self, k: usize, tau: &Vector3<f64>);
+    /// Advances over control period `k` with the commanded force `tau` held; returns the
+    /// generalized force (N, N, N m, world frame) the actuators actually delivered, which
+    /// differs from `tau` when they saturate (fed back to the observer: anti-windup).
+    fn advance(&mut self, k: usize, tau: &Vector3<f64>) -> Vector3<f64>;
+    /// What the sensors report at the start of period `k` (m, m, rad). Default: the exact pose.
+    fn measure(&mut self, k: usize) -> Vector3<f64> {
+        let _ = k;
+        self.pose()
+    }
+    /// Wheel-level signals of the last period, for plants that model the wheels.
+    fn wheel_signals(&self) -> Option<WheelSignals> {
+        None
+    }
 }
 
 /// Configuration of [`PaperPlant`] besides the robot.
@@ -200,7 +224,7 @@ impl Plant for PaperPlant {
         self.config.disturbance.at(k, t) - u.dm.component_mul(&qdd) - u.dmu.component_mul(&self.qd)
     }
 
-    fn advance(&mut self, k: usize, tau: &Vector3<f64>) {
+    fn advance(&mut self, k: usize, tau: &Vector3<f64>) -> Vector3<f64> {
         let (mut q, mut qd) = (self.q, self.qd);
         let t0 = k as f64 * self.dt;
         for j in 0..self.config.substeps {
@@ -213,6 +237,7 @@ impl Plant for PaperPlant {
         }
         self.q = q;
         self.qd = qd;
+        *tau
     }
 }
 

@@ -82,6 +82,16 @@ pub struct SimResult {
     pub x2_hat: Vec<f64>,
     /// Sign term s_k, the filter input (dimensionless).
     pub observer_input: Vec<f64>,
+    /// Measurement y_k the controller received (m, m, rad).
+    pub measured: Vec<f64>,
+    /// Generalized force the actuators delivered over period k (N, N, N m).
+    pub applied: Vec<f64>,
+    /// Armature voltages per wheel (V), N x 4; empty for plants without wheels.
+    pub wheel_voltage: Vec<f64>,
+    /// Armature currents per wheel (A), N x 4; empty for plants without wheels.
+    pub wheel_current: Vec<f64>,
+    /// Wheel slip speeds (m/s), N x 4; empty for plants without wheels.
+    pub wheel_slip: Vec<f64>,
 }
 
 impl SimResult {
@@ -97,6 +107,11 @@ impl SimResult {
             x1_hat: v(),
             x2_hat: v(),
             observer_input: v(),
+            measured: v(),
+            applied: v(),
+            wheel_voltage: Vec::new(),
+            wheel_current: Vec::new(),
+            wheel_slip: Vec::new(),
         }
     }
 }
@@ -133,7 +148,8 @@ pub fn simulate<P: Plant>(
     let dt = ctrl.options().dt;
     let mut out = SimResult::with_capacity(n);
     for k in 0..n {
-        let y = plant.pose();
+        let q = plant.pose();
+        let y = plant.measure(k);
         let tau = ctrl.step(
             &y,
             &Reference::row(reference.pos, k),
@@ -141,7 +157,8 @@ pub fn simulate<P: Plant>(
             &Reference::row(reference.acc, k),
         );
         out.time.push(k as f64 * dt);
-        push3(&mut out.pose, &y);
+        push3(&mut out.pose, &q);
+        push3(&mut out.measured, &y);
         push3(&mut out.velocity, &plant.velocity());
         push3(&mut out.tau, &tau);
         push3(&mut out.gamma, &plant.lumped_disturbance(k, &tau));
@@ -149,7 +166,21 @@ pub fn simulate<P: Plant>(
         push3(&mut out.x1_hat, &ctrl.observer().x1());
         push3(&mut out.x2_hat, &ctrl.observer().x2());
         push3(&mut out.observer_input, &ctrl.observer().sign_term());
-        plant.advance(k, &tau);
+        let applied = plant.advance(k, &tau);
+        if applied != tau {
+            ctrl.set_applied_force(&applied);
+        }
+        push3(&mut out.applied, &applied);
+        if let Some(w) = plant.wheel_signals() {
+            if out.wheel_voltage.capacity() == 0 {
+                out.wheel_voltage.reserve_exact(4 * n);
+                out.wheel_current.reserve_exact(4 * n);
+                out.wheel_slip.reserve_exact(4 * n);
+            }
+            out.wheel_voltage.extend_from_slice(&w.voltage);
+            out.wheel_current.extend_from_slice(&w.current);
+            out.wheel_slip.extend_from_slice(&w.slip);
+        }
     }
     Ok(out)
 }

@@ -25,7 +25,11 @@ impl PyButterworth {
     }
 
     /// One sample: output for input `u` (3 values), state advanced.
-    fn step<'py>(&mut self, py: Python<'py>, u: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        u: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let u = Vector3::from(vec_n::<3>(u, "u")?);
         Ok(array(py, self.inner.step(&u).as_slice()))
     }

@@ -1,10 +1,11 @@
 //! `Disturbance`, `PaperPlant` and the closed-loop `simulate`.
 
 use adrc_core::{
-    Disturbance, Integrator, PaperPlant, PaperPlantConfig, Plant, Reference, Robot, Uncertainty,
+    Controller, Disturbance, Integrator, PaperPlant, PaperPlantConfig, Plant, Reference, Robot,
+    Uncertainty,
 };
 use nalgebra::Vector3;
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -220,33 +221,57 @@ impl PyPaperPlant {
 pub fn simulate<'py>(
     py: Python<'py>,
     controller: PyRef<'_, PyController>,
-    plant: PyRef<'_, PyPaperPlant>,
+    plant: &Bound<'py, PyAny>,
     pos: &Bound<'py, PyAny>,
     vel: &Bound<'py, PyAny>,
     acc: &Bound<'py, PyAny>,
     q0: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let ctrl = controller.inner;
-    if (plant.dt - ctrl.options().dt).abs() > 1e-15 * ctrl.options().dt {
-        return Err(InvalidParameterError::new_err(format!(
-            "plant.dt must equal controller.dt = {}, got {}",
-            ctrl.options().dt,
-            plant.dt
-        )));
-    }
-    let (p, v, a) = (
+    let reference = [
         rows3(py, pos, "pos")?,
         rows3(py, vel, "vel")?,
         rows3(py, acc, "acc")?,
-    );
+    ];
     let q0 = match q0 {
         Some(q) if !q.is_none() => Some(vec_n::<3>(q, "q0")?),
         _ => None,
     };
-    let mut inner = plant.inner.clone();
+    if let Ok(p) = plant.cast::<PyPaperPlant>() {
+        let p = p.borrow();
+        check_dt(&ctrl, p.dt)?;
+        return run(py, &ctrl, p.inner.clone(), reference, q0);
+    }
+    Err(crate::errors::type_error(
+        "plant",
+        "a PaperPlant",
+        plant.get_type().name()?,
+    ))
+}
+
+/// The plant must sample at the controller's period.
+pub fn check_dt(ctrl: &Controller, plant_dt: f64) -> PyResult<()> {
+    let dt = ctrl.options().dt;
+    if (plant_dt - dt).abs() > 1e-12 * dt {
+        return Err(InvalidParameterError::new_err(format!(
+            "plant.dt must equal controller.dt = {dt}, got {plant_dt}"
+        )));
+    }
+    Ok(())
+}
+
+/// Runs the core simulation without the GIL and packs the result.
+pub fn run<'py, P: Plant + Send>(
+    py: Python<'py>,
+    ctrl: &Controller,
+    mut plant: P,
+    reference: [Vec<f64>; 3],
+    q0: Option<[f64; 3]>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let [p, v, a] = reference;
     let result = py.detach(|| -> adrc_core::Result<_> {
-        let reference = Reference::new(&p, &v, &a)?;
-        adrc_core::simulate(&ctrl, &mut inner, &reference, q0)
+        let r = Reference::new(&p, &v, &a)?;
+        adrc_core::simulate(ctrl, &mut plant, &r, q0)
     });
     let r = core(result)?;
     let out = PyDict::new(py);
@@ -254,17 +279,29 @@ pub fn simulate<'py>(
     for (name, data) in [
         ("pose", r.pose),
         ("velocity", r.velocity),
+        ("measured", r.measured),
         ("tau", r.tau),
+        ("applied", r.applied),
         ("gamma", r.gamma),
         ("gamma_hat", r.gamma_hat),
         ("x1_hat", r.x1_hat),
         ("x2_hat", r.x2_hat),
         ("observer_input", r.observer_input),
+        ("pos_ref", p),
+        ("vel_ref", v),
+        ("acc_ref", a),
     ] {
         out.set_item(name, array_n3(py, data)?)?;
     }
-    for (name, data) in [("pos_ref", p), ("vel_ref", v), ("acc_ref", a)] {
-        out.set_item(name, array_n3(py, data)?)?;
+    for (name, data) in [
+        ("wheel_voltage", r.wheel_voltage),
+        ("wheel_current", r.wheel_current),
+        ("wheel_slip", r.wheel_slip),
+    ] {
+        if !data.is_empty() {
+            let n = data.len() / 4;
+            out.set_item(name, PyArray1::from_vec(py, data).reshape([n, 4])?)?;
+        }
     }
     Ok(out)
 }

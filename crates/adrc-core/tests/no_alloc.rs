@@ -1,0 +1,75 @@
+//! The per-step paths allocate nothing: a counting global allocator around them.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use adrc_core::{
+    Controller, ControllerOptions, Disturbance, Gains, Integrator, ObserverKind, PaperPlant,
+    PaperPlantConfig, Plant, Robot, Uncertainty,
+};
+use nalgebra::Vector3;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn controller_and_plant_steps_do_not_allocate() {
+    let robot = Robot::paper();
+    let disturbances = [
+        Disturbance::Constant(Vector3::new(1.0, 0.0, 0.0)),
+        Disturbance::Sine {
+            amplitude: Vector3::repeat(1.0),
+            omega: Vector3::repeat(2.0),
+            phase: Vector3::zeros(),
+        },
+        Disturbance::Samples(vec![Vector3::repeat(0.5); 100]),
+    ];
+    for observer in [ObserverKind::Implicit, ObserverKind::Explicit] {
+        for integrator in [Integrator::Rk4, Integrator::SemiImplicitEuler] {
+            for d in &disturbances {
+                let opts = ControllerOptions {
+                    observer,
+                    ..Default::default()
+                };
+                let mut c = Controller::new(robot, Gains::paper(), opts).unwrap();
+                let cfg = PaperPlantConfig {
+                    uncertainty: Uncertainty::new(&robot, [0.5, 0.5, 0.01], [0.1; 3]).unwrap(),
+                    disturbance: d.clone(),
+                    integrator,
+                    substeps: 10,
+                };
+                let mut p = PaperPlant::new(&robot, cfg, opts.dt).unwrap();
+                let target = Vector3::new(-0.2, 0.2, 0.0);
+                let z = Vector3::zeros();
+                let before = ALLOCATIONS.load(Ordering::SeqCst);
+                let mut sum = 0.0;
+                for k in 0..10_000 {
+                    let tau = c.step(&p.pose(), &target, &z, &z);
+                    sum += p.lumped_disturbance(k, &tau)[0];
+                    p.advance(k, &tau);
+                }
+                let after = ALLOCATIONS.load(Ordering::SeqCst);
+                assert_eq!(after - before, 0, "{observer:?} {integrator:?} {d:?}");
+                assert!(sum.is_finite());
+            }
+        }
+    }
+}
