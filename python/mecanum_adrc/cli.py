@@ -1,0 +1,230 @@
+"""Command line: ``mecanum-adrc compare`` (the paper's experiment) and ``mecanum-adrc config``.
+
+Examples
+--------
+    mecanum-adrc compare --out out --json out/compare.json
+    mecanum-adrc compare --plant paper --goal -0.3 0.3 0 --duration 3 --dt 5e-4
+    mecanum-adrc config --dump my.toml && mecanum-adrc compare --config my.toml
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+from . import __version__
+from .config import PLANTS, PROFILE_ORDER, Config, default_config, dump_config, load_config
+from .exceptions import MecanumAdrcError
+
+__all__ = ["main", "format_tables"]
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="mecanum-adrc",
+        description="ADRC with S-curve motion profiles for Mecanum robots (Rust core).",
+    )
+    p.add_argument("--version", action="version", version=f"mecanum-adrc {__version__}")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    c = sub.add_parser(
+        "compare",
+        help="the paper's experiment: step vs trapezoid vs S-curve (Tables 2-3, Figs. 4-7)",
+        description="Run every profile along the upper-left diagonal with theta held, print the "
+        "paper's Tables 2 (overshoot) and 3 (RMSE) with the simulated values and the extra "
+        "metrics, write the figures and optionally the numbers as JSON.",
+    )
+    c.add_argument("--config", type=Path, help="TOML file with robot, gains and options")
+    c.add_argument("--plant", choices=PLANTS, help="plant model (default from the config)")
+    c.add_argument("--start", type=float, nargs=3, metavar=("X", "Y", "THETA"), help="m, m, rad")
+    c.add_argument("--goal", type=float, nargs=3, metavar=("X", "Y", "THETA"), help="m, m, rad")
+    c.add_argument("--duration", type=float, help="duration T of the timed profiles (s)")
+    c.add_argument("--settle", type=float, help="time simulated after the move (s)")
+    c.add_argument("--dt", type=float, help="control period (s)")
+    c.add_argument("--observer", choices=("implicit", "explicit"), help="observer discretization")
+    c.add_argument("--no-rejection", action="store_true", help="turn disturbance rejection off")
+    c.add_argument(
+        "--profiles",
+        type=lambda s: tuple(x.strip() for x in s.split(",") if x.strip()),
+        help=f"comma-separated subset of {','.join(PROFILE_ORDER)}",
+    )
+    c.add_argument("--out", type=Path, help="directory for the PNG figures")
+    c.add_argument("--json", type=Path, help="write the numbers to this JSON file")
+    c.add_argument("--quiet", action="store_true", help="print nothing but errors")
+
+    g = sub.add_parser("config", help="show or write the embedded default configuration")
+    g.add_argument(
+        "--dump",
+        nargs="?",
+        const="-",
+        metavar="PATH",
+        help="write the defaults as TOML to PATH (or standard output)",
+    )
+    return p
+
+
+def _apply_overrides(cfg: Config, args: argparse.Namespace) -> Config:
+    exp_kw = {}
+    for name in ("plant", "duration", "settle", "profiles"):
+        value = getattr(args, name)
+        if value is not None:
+            exp_kw[name] = value
+    for name in ("start", "goal"):
+        value = getattr(args, name)
+        if value is not None:
+            exp_kw[name] = tuple(value)
+    ctrl_kw: dict[str, object] = {}
+    if args.dt is not None:
+        ctrl_kw["dt"] = args.dt
+    if args.observer is not None:
+        ctrl_kw["observer"] = args.observer
+    if args.no_rejection:
+        ctrl_kw["rejection"] = False
+    new = dataclasses.replace(
+        cfg,
+        experiment=dataclasses.replace(cfg.experiment, **exp_kw),
+        controller=dataclasses.replace(cfg.controller, **ctrl_kw),
+    )
+    new.make_controller()  # validate dt/observer now, with a clear message
+    return new
+
+
+def _fmt(x: float) -> str:
+    if not math.isfinite(x):
+        return "-"
+    if x == 0.0:
+        return "0"
+    if abs(x) >= 1e4 or abs(x) < 1e-3:
+        return f"{x:.3e}"
+    return f"{x:.4g}"
+
+
+def _table(title: str, rows: list[tuple[str, list[str]]], header: list[str]) -> str:
+    names = ["coordinate"] + [r[0] for r in rows]
+    columns = [header] + [r[1] for r in rows]
+    widths = [max(len(c[i]) for c in columns) for i in range(len(header))]
+    first = max(len(n) for n in names)
+
+    def line(name: str, cells: list[str]) -> str:
+        padded = (f"{c:>{w}}" for c, w in zip(cells, widths, strict=True))
+        return "  ".join([f"{name:<{first}}", *padded])
+
+    head = line("coordinate", header)
+    return "\n".join([title, head, "-" * len(head)] + [line(n, c) for n, c in rows])
+
+
+def format_tables(result) -> str:
+    """The paper's Tables 2 and 3 (simulated, with the paper's hardware values in brackets) and
+    the extra metrics, as text."""
+    from .experiments import AXES, LABELS, PAPER_TABLES
+    from .metrics import SUMMARY_UNITS
+
+    kinds = list(result.runs)
+    header = [LABELS[k] for k in kinds]
+    blocks = []
+    for key, title in (
+        ("overshoot_pct", "Table 2. Overshoot Mp (%)   [paper, hardware]"),
+        ("rmse", "Table 3. RMSE (m, m, rad)   [paper, hardware]"),
+    ):
+        table = result.table(key)
+        rows = []
+        for a in AXES:
+            cells = []
+            for k in kinds:
+                cell = _fmt(table[k][a])
+                paper = PAPER_TABLES[key].get(k, {}).get(a)
+                if paper is not None:
+                    cell += f" [{_fmt(paper)}]"
+                cells.append(cell)
+            rows.append((f"{key.split('_')[0]}({a})", cells))
+        blocks.append(_table(title, rows, header))
+    extra_keys = (
+        "max_abs_error",
+        "settling_time",
+        "steady_state_error",
+        "iae",
+        "peak_jerk",
+        "peak_abs_tau",
+        "control_energy",
+    )
+    rows = []
+    for key in extra_keys:
+        table = result.table(key)
+        for i, a in enumerate(AXES):
+            unit = SUMMARY_UNITS[key][i]
+            rows.append((f"{key}({a}) [{unit}]", [_fmt(table[k][a]) for k in kinds]))
+    wheel_keys = sorted({k for run in result.runs.values() for k in run.extra})
+    units = {
+        "peak_wheel_slip": "m/s",
+        "peak_voltage": "V",
+        "peak_current": "A",
+        "peak_power": "W",
+        "electrical_energy": "J",
+    }
+    for key in wheel_keys:
+        cells = [_fmt(result.runs[k].extra.get(key, float("nan"))) for k in kinds]
+        rows.append((f"{key} [{units.get(key, '')}]", cells))
+    blocks.append(_table("Extra metrics (per axis unless noted)", rows, header))
+    return "\n\n".join(blocks)
+
+
+def _compare(args: argparse.Namespace) -> int:
+    from .experiments import run_comparison
+
+    t0 = time.perf_counter()
+    cfg = load_config(args.config) if args.config else default_config()
+    cfg = _apply_overrides(cfg, args)
+    result = run_comparison(cfg)
+    exp, ctrl = cfg.experiment, cfg.controller
+    if not args.quiet:
+        print(
+            f"mecanum-adrc {__version__}: {exp.plant} plant, move {list(exp.start)} -> "
+            f"{list(exp.goal)} (m, m, rad), T = {exp.duration} s, dt = {ctrl.dt} s, "
+            f"{ctrl.observer} observer, rejection {'on' if ctrl.rejection else 'off'}"
+        )
+        print()
+        print(format_tables(result))
+    if args.json is not None:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(result.dumps() + "\n")
+        if not args.quiet:
+            print(f"\nnumbers: {args.json}")
+    if args.out is not None:
+        from .plotting import plot_comparison
+
+        paths = plot_comparison(result, args.out)
+        if not args.quiet:
+            print(f"figures: {', '.join(str(p) for p in paths)}")
+    if not args.quiet:
+        print(f"({time.perf_counter() - t0:.2f} s)")
+    return 0
+
+
+def _config(args: argparse.Namespace) -> int:
+    text = dump_config()
+    if args.dump in (None, "-"):
+        sys.stdout.write(text)
+    else:
+        Path(args.dump).write_text(text)
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``mecanum-adrc``; returns the exit status (2 for bad input)."""
+    args = _parser().parse_args(argv)
+    try:
+        if args.command == "compare":
+            return _compare(args)
+        return _config(args)
+    except (MecanumAdrcError, ValueError, TypeError, OSError) as exc:
+        print(f"mecanum-adrc: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())

@@ -1,0 +1,249 @@
+"""Configuration files: the robot, the gains, the controller options and the experiment, in TOML.
+
+The embedded defaults are the paper's robot (Table 1 with the documented estimates) and gains
+(C1 = 250, C2 = 15, C3 = 2.5, cut-offs 17.5/25/20 rad/s, K1 = 25, K2 = 10). ``mecanum-adrc config
+--dump`` writes them out; a file may give any subset of the keys, the rest keep their defaults.
+
+Schema (units in brackets)::
+
+    [robot]       mass [kg], wheel_radius [m], d1 [m], d2 [m], platform_inertia [kg m^2],
+                  wheel_inertia [kg m^2],
+                  friction = [mu_x, mu_y, mu_theta] [N s/m, N s/m, N m s/rad]
+    [gains]       c1 [1/s], c2 [1/s^2], c3 [m/s^2], cutoff [rad/s], k1 [1/s^2], k2 [1/s]
+                  (each a number or a list of 3)
+    [controller]  dt [s], observer = "implicit" | "explicit", rejection = true | false
+    [experiment]  start, goal [m, m, rad], duration [s], settle [s], plant = "paper" | "wheeled",
+                  profiles = [...], accel_fraction (trapezoid) [-]
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import sys
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from . import _core
+from .exceptions import InvalidParameterError, InvalidTypeError
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - exercised on Python 3.10 only
+    import tomli as tomllib
+
+__all__ = [
+    "Config",
+    "ControllerConfig",
+    "ExperimentConfig",
+    "PLANTS",
+    "PROFILE_ORDER",
+    "default_config",
+    "dump_config",
+    "load_config",
+]
+
+#: Profiles of the paper's comparison first, then the extra rows.
+PROFILE_ORDER: tuple[str, ...] = ("step", "trapezoid", "cubic", "quintic", "jerk_limited")
+#: Plant models the experiment can run on.
+PLANTS: tuple[str, ...] = ("paper", "wheeled")
+
+_ROBOT_KEYS = ("mass", "wheel_radius", "d1", "d2", "platform_inertia", "wheel_inertia", "friction")
+_GAIN_KEYS = ("c1", "c2", "c3", "cutoff", "k1", "k2")
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    """Controller options: period ``dt`` (s), observer discretization, rejection switch."""
+
+    dt: float = 1e-3
+    observer: str = "implicit"
+    rejection: bool = True
+
+
+@dataclass(frozen=True)
+class ExperimentConfig:
+    """The paper's comparison: a move along the upper-left diagonal with theta held.
+
+    Attributes
+    ----------
+    start, goal : tuple of 3 floats
+        Start and goal poses (m, m, rad). Default: from the origin to (-0.5, 0.5, 0).
+    duration : float
+        Duration T (s) of every timed profile (trapezoid, cubic, quintic, jerk-limited). The
+        jerk-limited profile gets the limits that make its duration T with the cubic's peak
+        velocity 1.5 D/T and acceleration 6 D/T^2 (j = 72 D/T^3); the trapezoid accelerates for
+        ``accel_fraction`` T, which with 1/3 also gives the peak velocity 1.5 D/T.
+    settle : float
+        Time simulated after the end of the move (s).
+    plant : str
+        "paper" (eq. 9) or "wheeled" (motors, slip, sensors).
+    profiles : tuple of str
+        Which profiles to run, in order.
+    accel_fraction : float
+        Fraction of T the trapezoid spends accelerating (0 < f <= 1/2).
+    """
+
+    start: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    goal: tuple[float, float, float] = (-0.5, 0.5, 0.0)
+    duration: float = 4.0
+    settle: float = 3.0
+    plant: str = "paper"
+    profiles: tuple[str, ...] = PROFILE_ORDER
+    accel_fraction: float = 1.0 / 3.0
+
+
+@dataclass(frozen=True)
+class Config:
+    """Everything a run needs: robot and gains (the extension's objects) and the options."""
+
+    robot: _core.Robot = field(default_factory=_core.Robot)
+    gains: _core.Gains = field(default_factory=_core.Gains)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    experiment: ExperimentConfig = field(default_factory=ExperimentConfig)
+
+    def make_controller(self) -> _core.Controller:
+        """A :class:`~mecanum_adrc.Controller` with this configuration."""
+        c = self.controller
+        return _core.Controller(
+            self.robot, self.gains, c.dt, observer=c.observer, rejection=c.rejection
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data (floats, lists, strings), the TOML document's content."""
+        r, g = self.robot, self.gains
+        return {
+            "robot": {k: _plain(getattr(r, k)) for k in _ROBOT_KEYS},
+            "gains": {k: _plain(getattr(g, k)) for k in _GAIN_KEYS},
+            "controller": dataclasses.asdict(self.controller),
+            "experiment": {k: _plain(v) for k, v in dataclasses.asdict(self.experiment).items()},
+        }
+
+
+def _plain(v: Any) -> Any:
+    if hasattr(v, "tolist"):
+        return v.tolist()
+    if isinstance(v, tuple):
+        return list(v)
+    return v
+
+
+def default_config() -> Config:
+    """The embedded defaults: the paper's robot and gains, dt = 1 ms, the diagonal move."""
+    return Config()
+
+
+def dump_config(config: Config | None = None) -> str:
+    """The configuration as a TOML document (the defaults if none is given)."""
+    import tomli_w
+
+    cfg = default_config() if config is None else config
+    header = (
+        "# mecanum-adrc configuration. Units: m, rad, s, kg, N; see mecanum_adrc.config.\n"
+        "# Any key may be left out: it keeps its default.\n\n"
+    )
+    return header + tomli_w.dumps(cfg.to_dict())
+
+
+def _section(data: Mapping[str, Any], name: str, keys: tuple[str, ...]) -> dict[str, Any]:
+    sec = data.get(name, {})
+    if not isinstance(sec, Mapping):
+        raise InvalidTypeError(f"[{name}] must be a table, got {type(sec).__name__}")
+    unknown = sorted(set(sec) - set(keys))
+    if unknown:
+        raise InvalidParameterError(f"[{name}] has unknown keys {unknown}; known: {list(keys)}")
+    return dict(sec)
+
+
+def _tuple3(value: Any, name: str) -> tuple[float, float, float]:
+    if not isinstance(value, (list, tuple)) or len(value) != 3:
+        raise InvalidParameterError(f"{name} must be a list of 3 numbers, got {value!r}")
+    out = []
+    for x in value:
+        if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
+            raise InvalidParameterError(f"{name} must hold finite numbers, got {value!r}")
+        out.append(float(x))
+    return (out[0], out[1], out[2])
+
+
+def _experiment(sec: dict[str, Any]) -> ExperimentConfig:
+    base = ExperimentConfig()
+    kw: dict[str, Any] = {}
+    for key in ("start", "goal"):
+        if key in sec:
+            kw[key] = _tuple3(sec[key], f"experiment.{key}")
+    for key in ("duration", "settle", "accel_fraction"):
+        if key in sec:
+            v = sec[key]
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise InvalidParameterError(f"experiment.{key} must be a finite number, got {v!r}")
+            kw[key] = float(v)
+    if "plant" in sec:
+        kw["plant"] = sec["plant"]
+    if "profiles" in sec:
+        kw["profiles"] = tuple(sec["profiles"])
+    exp = dataclasses.replace(base, **kw)
+    validate_experiment(exp)
+    return exp
+
+
+def validate_experiment(exp: ExperimentConfig) -> None:
+    """Raise :class:`InvalidParameterError` for an experiment that cannot run."""
+    if exp.plant not in PLANTS:
+        raise InvalidParameterError(f"plant must be one of {list(PLANTS)}, got {exp.plant!r}")
+    bad = [p for p in exp.profiles if p not in PROFILE_ORDER]
+    if bad or not exp.profiles:
+        raise InvalidParameterError(
+            f"profiles must be a non-empty subset of {list(PROFILE_ORDER)}, "
+            f"got {list(exp.profiles)}"
+        )
+    if not exp.duration > 0:
+        raise InvalidParameterError(f"duration must be > 0 s, got {exp.duration}")
+    if not exp.settle >= 0:
+        raise InvalidParameterError(f"settle must be >= 0 s, got {exp.settle}")
+    if not 0 < exp.accel_fraction <= 0.5:
+        raise InvalidParameterError(f"accel_fraction must be in (0, 0.5], got {exp.accel_fraction}")
+    if exp.start == exp.goal:
+        raise InvalidParameterError("goal must differ from start: the move has no size")
+
+
+def from_dict(data: Mapping[str, Any]) -> Config:
+    """Build a :class:`Config` from parsed TOML data; missing keys keep their defaults.
+
+    Raises
+    ------
+    InvalidParameterError
+        Unknown sections or keys, or invalid values (the message names them).
+    """
+    unknown = sorted(set(data) - {"robot", "gains", "controller", "experiment"})
+    if unknown:
+        raise InvalidParameterError(
+            f"unknown sections {unknown}; known: robot, gains, controller, experiment"
+        )
+    robot = _core.Robot(**_section(data, "robot", _ROBOT_KEYS))
+    gains = _core.Gains(**_section(data, "gains", _GAIN_KEYS))
+    ctrl_sec = _section(data, "controller", ("dt", "observer", "rejection"))
+    controller = dataclasses.replace(ControllerConfig(), **ctrl_sec)
+    exp_keys = tuple(f.name for f in dataclasses.fields(ExperimentConfig))
+    experiment = _experiment(_section(data, "experiment", exp_keys))
+    cfg = Config(robot=robot, gains=gains, controller=controller, experiment=experiment)
+    cfg.make_controller()  # validates dt, observer and the cut-offs against Nyquist
+    return cfg
+
+
+def load_config(path: str | Path) -> Config:
+    """Read a TOML configuration file (see the module docstring for the schema).
+
+    Raises
+    ------
+    InvalidParameterError
+        The file is not valid TOML or holds invalid values.
+    """
+    try:
+        with open(path, "rb") as f:
+            data = tomllib.load(f)
+    except tomllib.TOMLDecodeError as exc:
+        raise InvalidParameterError(f"{path}: not valid TOML: {exc}") from None
+    return from_dict(data)

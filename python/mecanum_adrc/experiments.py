@@ -1,0 +1,224 @@
+"""The paper's experiment: step vs trapezoid vs S-curve along the upper-left diagonal.
+
+Section 4 of the paper compares three references for the same move (x and y together towards
+the upper left, theta held) under ADRC and reports overshoot Mp % (Table 2) and RMSE (Table 3) per
+coordinate. :func:`run_comparison` repeats it on a simulated plant, with the quintic and the
+seven-segment jerk-limited profiles as extra rows, and computes every metric of
+:mod:`mecanum_adrc.metrics` per profile and axis.
+
+The paper's numbers come from hardware (a dSPACE DS1103 prototype); :data:`PAPER_TABLES` keeps them
+for side-by-side printing only. Nothing here is tuned to reproduce them.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import _core, metrics, profiles
+from .config import Config, ExperimentConfig, default_config, validate_experiment
+from .simulation import SimulationResult, simulate
+
+__all__ = [
+    "AXES",
+    "PAPER_TABLES",
+    "ComparisonResult",
+    "ProfileRun",
+    "JSON_SCHEMA",
+    "make_plant",
+    "make_profile",
+    "run_comparison",
+]
+
+AXES = ("x", "y", "theta")
+JSON_SCHEMA = "mecanum-adrc/compare/1"
+
+#: The paper's hardware results (Tables 2 and 3): Mp in %, RMSE in m, m, rad.
+PAPER_TABLES: dict[str, dict[str, dict[str, float]]] = {
+    "overshoot_pct": {
+        "step": {"x": 11.07, "y": 7.99, "theta": 4.58},
+        "trapezoid": {"x": 8.66, "y": 7.50, "theta": 4.74},
+        "cubic": {"x": 4.87, "y": 5.02, "theta": 2.60},
+    },
+    "rmse": {
+        "step": {"x": 0.0011, "y": 3.7086e-4, "theta": 0.0071},
+        "trapezoid": {"x": 2.7131e-4, "y": 1.8441e-4, "theta": 0.0044},
+        "cubic": {"x": 3.1448e-5, "y": 6.3554e-4, "theta": 0.0630},
+    },
+}
+
+#: Display names; the paper calls the cubic time scaling "S-Curve".
+LABELS = {
+    "step": "step",
+    "trapezoid": "trapezoid",
+    "cubic": "S-curve (cubic)",
+    "quintic": "quintic",
+    "jerk_limited": "jerk-limited",
+}
+
+
+def make_profile(kind: str, exp: ExperimentConfig) -> profiles.Profile:
+    """The profile ``kind`` for the experiment's move (see :class:`ExperimentConfig`).
+
+    All timed profiles last ``exp.duration``; trapezoid and jerk-limited reach the cubic's peak
+    velocity 1.5 D/T (the jerk-limited one also its peak acceleration 6 D/T^2).
+    """
+    t = exp.duration
+    if kind == "step":
+        return profiles.step(exp.start, exp.goal)
+    if kind == "trapezoid":
+        return profiles.trapezoid(
+            exp.start, exp.goal, duration=t, accel_fraction=exp.accel_fraction
+        )
+    if kind in ("cubic", "quintic"):
+        return profiles.make(kind, exp.start, exp.goal, duration=t)
+    if kind == "jerk_limited":
+        delta = np.abs(np.subtract(exp.goal, exp.start))
+        scale = float(delta.max())
+        # Limits on the axis that moves most; the others are synchronized on the same scaling.
+        return profiles.jerk_limited(
+            exp.start,
+            exp.goal,
+            v_max=1.5 * scale / t,
+            a_max=6.0 * scale / t**2,
+            j_max=72.0 * scale / t**3,
+        )
+    raise ValueError(f"unknown profile {kind!r}")  # validated before; defensive
+
+
+def make_plant(kind: str, config: Config, **options: Any) -> Any:
+    """The plant ``kind`` ("paper" or "wheeled") for the configuration's robot and period."""
+    dt = config.controller.dt
+    if kind == "paper":
+        return _core.PaperPlant(config.robot, dt=dt, **options)
+    if kind == "wheeled":
+        cls = getattr(_core, "WheeledPlant", None)
+        if cls is None:
+            from .exceptions import InvalidParameterError
+
+            raise InvalidParameterError("plant 'wheeled' is not available in this build")
+        return cls(config.robot, dt=dt, **options)
+    raise ValueError(f"unknown plant {kind!r}")
+
+
+@dataclass(frozen=True)
+class ProfileRun:
+    """One profile's closed-loop run and its metrics (per axis x, y, theta)."""
+
+    kind: str
+    duration: float
+    result: SimulationResult
+    metrics: dict[str, np.ndarray]
+    extra: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class ComparisonResult:
+    """All runs of :func:`run_comparison`, in profile order."""
+
+    config: Config
+    runs: dict[str, ProfileRun]
+
+    def table(self, key: str) -> dict[str, dict[str, float]]:
+        """``{profile: {axis: value}}`` for one metric key of :data:`metrics.SUMMARY_KEYS`."""
+        out = {}
+        for kind, run in self.runs.items():
+            out[kind] = {a: float(v) for a, v in zip(AXES, run.metrics[key], strict=True)}
+        return out
+
+    def to_json(self) -> dict[str, Any]:
+        """The numbers in the documented schema (docs/experiment.md); NaN becomes null."""
+
+        def clean(x: float) -> float | None:
+            return None if not math.isfinite(x) else x
+
+        out: dict[str, Any] = {
+            "schema": JSON_SCHEMA,
+            "config": self.config.to_dict(),
+            "units": {k: dict(zip(AXES, u, strict=True)) for k, u in metrics.SUMMARY_UNITS.items()},
+            "profiles": {},
+            "paper": PAPER_TABLES,
+        }
+        for kind, run in self.runs.items():
+            out["profiles"][kind] = {
+                "label": LABELS[kind],
+                "duration": run.duration,
+                "metrics": {
+                    key: {a: clean(float(v)) for a, v in zip(AXES, vals, strict=True)}
+                    for key, vals in run.metrics.items()
+                },
+                "extra": {k: clean(v) for k, v in run.extra.items()},
+            }
+        return out
+
+    def dumps(self) -> str:
+        """:meth:`to_json` as a JSON string."""
+        return json.dumps(self.to_json(), indent=2, allow_nan=False)
+
+
+def _wheel_extra(res: SimulationResult) -> dict[str, float]:
+    if res.wheel_voltage is None or res.wheel_current is None or res.wheel_slip is None:
+        return {}
+    dt = float(res.time[1] - res.time[0]) if len(res.time) > 1 else 0.0
+    power = np.sum(res.wheel_voltage * res.wheel_current, axis=1)  # W, electrical, all wheels
+    return {
+        "peak_wheel_slip": float(np.max(np.abs(res.wheel_slip))),
+        "peak_voltage": float(np.max(np.abs(res.wheel_voltage))),
+        "peak_current": float(np.max(np.abs(res.wheel_current))),
+        "peak_power": float(np.max(power)),
+        "electrical_energy": float(np.sum(np.abs(power)) * dt),
+    }
+
+
+def run_comparison(config: Config | None = None, **plant_options: Any) -> ComparisonResult:
+    """Run every profile of ``config.experiment`` in closed loop and compute the metrics.
+
+    Parameters
+    ----------
+    config : Config, optional
+        Robot, gains, controller options and the experiment (default: the embedded one).
+    **plant_options
+        Extra keyword arguments of the plant (e.g. ``disturbance=``, ``mass_error=``).
+
+    Returns
+    -------
+    ComparisonResult
+
+    Notes
+    -----
+    Each run lasts ``duration + settle`` (the step: the same, so that every metric covers the
+    same window), starts at rest at ``start``, and uses a fresh copy of the controller. Overshoot
+    of a held axis (theta here) is normalised by :func:`metrics.held_axis_scale`: D for x or y and
+    D / d rad for theta, with D the translational displacement and d = d1 + d2.
+    """
+    cfg = default_config() if config is None else config
+    exp = cfg.experiment
+    validate_experiment(exp)
+    dt = cfg.controller.dt
+    controller = cfg.make_controller()
+    plant = make_plant(exp.plant, cfg, **plant_options)
+    scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
+    runs: dict[str, ProfileRun] = {}
+    t_end = exp.duration + exp.settle
+    for kind in exp.profiles:
+        prof = make_profile(kind, exp)
+        ref = profiles.grid(prof, dt, t_end=max(t_end, prof.duration + exp.settle))
+        res = simulate(
+            controller, plant, ref.position, ref.velocity, ref.acceleration, q0=exp.start
+        )
+        summ = metrics.summary(
+            res.time,
+            res.pose,
+            res.pos_ref,
+            exp.start,
+            exp.goal,
+            tau=res.tau,
+            qdot=res.velocity,
+            scale=scale,
+        )
+        runs[kind] = ProfileRun(kind, prof.duration, res, summ, _wheel_extra(res))
+    return ComparisonResult(cfg, runs)

@@ -1,0 +1,111 @@
+"""Figures of the paper's experiment (Figs. 4-7 equivalents), written as PNG files.
+
+Uses matplotlib with the non-interactive Agg backend; every axis is labelled with its unit.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .experiments import ComparisonResult
+
+__all__ = ["plot_comparison", "plot_error_history", "plot_response"]
+
+_UNITS = ("x (m)", "y (m)", "theta (rad)")
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_response(run, path: Path, *, title: str) -> Path:
+    """Response vs reference for x, y, theta of one run (the paper's Figs. 4-6)."""
+    plt = _pyplot()
+    res = run.result
+    fig, axes = plt.subplots(3, 1, figsize=(7.5, 7.0), sharex=True, constrained_layout=True)
+    for i, ax in enumerate(axes):
+        ax.plot(res.time, res.pos_ref[:, i], "--", color="tab:gray", label="reference")
+        ax.plot(res.time, res.pose[:, i], color="tab:blue", label="robot")
+        ax.set_ylabel(_UNITS[i])
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(loc="best")
+    axes[-1].set_xlabel("time (s)")
+    fig.suptitle(title)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_error_history(run, path: Path, *, title: str) -> Path:
+    """Tracking error pose - reference of one run (the paper's Fig. 7)."""
+    plt = _pyplot()
+    res = run.result
+    err = res.pose - res.pos_ref
+    fig, axes = plt.subplots(3, 1, figsize=(7.5, 7.0), sharex=True, constrained_layout=True)
+    names = ("e_x (m)", "e_y (m)", "e_theta (rad)")
+    for i, ax in enumerate(axes):
+        ax.plot(res.time, err[:, i], color="tab:red")
+        ax.axhline(0.0, color="k", lw=0.6)
+        ax.set_ylabel(names[i])
+        ax.grid(True, alpha=0.3)
+        ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 3))
+    axes[-1].set_xlabel("time (s)")
+    fig.suptitle(title)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_comparison(result: ComparisonResult, out_dir: str | Path) -> list[Path]:
+    """Write every figure of a comparison into ``out_dir``; returns the paths.
+
+    Files: ``response_<profile>.png`` per profile (Figs. 4-6: step, trapezoid, S-curve, plus the
+    extra profiles), ``error_history_cubic.png`` (Fig. 7, the S-curve run; or of the last profile
+    run when the cubic was not run), and ``overview.png`` (x error and force of every profile).
+    """
+    from .experiments import LABELS
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    plant = result.config.experiment.plant
+    paths = []
+    fig_no = {"step": "Fig. 4", "trapezoid": "Fig. 5", "cubic": "Fig. 6"}
+    for kind, run in result.runs.items():
+        tag = fig_no.get(kind, "extra")
+        title = f"{LABELS[kind]} reference, {plant} plant ({tag} equivalent)"
+        paths.append(plot_response(run, out / f"response_{kind}.png", title=title))
+    kind = "cubic" if "cubic" in result.runs else list(result.runs)[-1]
+    paths.append(
+        plot_error_history(
+            result.runs[kind],
+            out / f"error_history_{kind}.png",
+            title=f"Error history, {LABELS[kind]} reference, {plant} plant (Fig. 7 equivalent)",
+        )
+    )
+    plt = _pyplot()
+    fig, axes = plt.subplots(2, 1, figsize=(7.5, 6.0), sharex=True, constrained_layout=True)
+    for kind, run in result.runs.items():
+        res = run.result
+        axes[0].plot(res.time, res.pose[:, 0] - res.pos_ref[:, 0], label=LABELS[kind])
+        axes[1].plot(res.time, res.tau[:, 0], label=LABELS[kind])
+    axes[0].set_ylabel("e_x (m)")
+    axes[0].set_yscale("symlog", linthresh=1e-5)
+    axes[1].set_ylabel("tau_x (N)")
+    axes[1].set_yscale("symlog", linthresh=1.0)
+    axes[1].set_xlabel("time (s)")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(loc="best", fontsize="small")
+    fig.suptitle(f"All profiles, {plant} plant: x tracking error and force")
+    path = out / "overview.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    paths.append(path)
+    return paths
