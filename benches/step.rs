@@ -33,9 +33,11 @@ struct Scalar {
     m: [f64; 3],
     mu: [f64; 3],
     b: [f64; 3],
-    g: [f64; 3],
-    big_a: [f64; 3],
+    inv_g: [f64; 3],
+    inv_a: [f64; 3],
     h: [f64; 3],
+    inv_h: [f64; 3],
+    m_c3: [f64; 3],
     c2: [f64; 3],
     c3: [f64; 3],
     k1: [f64; 3],
@@ -62,9 +64,11 @@ impl Scalar {
             m,
             mu,
             b: m.map(|x| 1.0 / x),
-            g,
-            big_a: [0, 1, 2].map(|i| 1.0 + c1[i] * dt + c2[i] * dt * dt / g[i]),
+            inv_g: g.map(|x| 1.0 / x),
+            inv_a: [0, 1, 2].map(|i| 1.0 / (1.0 + c1[i] * dt + c2[i] * dt * dt / g[i])),
             h: [0, 1, 2].map(|i| c3[i] * dt * dt / g[i]),
+            inv_h: [0, 1, 2].map(|i| g[i] / (c3[i] * dt * dt)),
+            m_c3: [0, 1, 2].map(|i| m[i] * c3[i]),
             c2: c2.into(),
             c3: c3.into(),
             k1: gains.k1.into(),
@@ -81,11 +85,11 @@ impl Scalar {
     fn step(&mut self, y: &[f64; 3], p: &[f64; 3], v: &[f64; 3], a: &[f64; 3]) -> [f64; 3] {
         let dt = self.dt;
         for i in 0..3 {
-            let w =
-                y[i] - self.x1[i] - dt * (self.x2[i] + dt * self.b[i] * self.tau[i]) / self.g[i];
+            let bt = self.b[i] * self.tau[i];
+            let w = y[i] - self.x1[i] - dt * (self.x2[i] + dt * bt) * self.inv_g[i];
             let h = self.h[i];
             let (e, s) = if h > 0.0 && w.abs() <= h {
-                (0.0, w / h)
+                (0.0, w * self.inv_h[i])
             } else {
                 let s = if w > 0.0 {
                     1.0
@@ -94,20 +98,17 @@ impl Scalar {
                 } else {
                     0.0
                 };
-                ((w - h * s) / self.big_a[i], s)
+                ((w - h * s) * self.inv_a[i], s)
             };
-            self.x2[i] = (self.x2[i]
-                + dt * (self.b[i] * self.tau[i] + self.c2[i] * e + self.c3[i] * s))
-                / self.g[i];
+            self.x2[i] = (self.x2[i] + dt * (bt + self.c2[i] * e + self.c3[i] * s)) * self.inv_g[i];
             self.x1[i] = y[i] - e;
             let q = &self.bq[i];
             let z = &mut self.z[i];
             let yf = q[0] * s + z[0];
             z[0] = q[1] * s - q[3] * yf + z[1];
             z[1] = q[2] * s - q[4] * yf;
-            let gh = self.m[i] * self.c3[i] * yf;
             let u = a[i] - self.k1[i] * (y[i] - p[i]) - self.k2[i] * (self.x2[i] - v[i]);
-            self.tau[i] = self.mu[i] * self.x2[i] + self.m[i] * u - gh;
+            self.tau[i] = self.mu[i] * self.x2[i] + self.m[i] * u - self.m_c3[i] * yf;
         }
         self.tau
     }

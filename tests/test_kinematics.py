@@ -24,9 +24,7 @@ robots = st.builds(
 def test_matrices_of_the_paper_robot():
     k = Kinematics()
     d = 0.255 + 0.085
-    np.testing.assert_array_equal(
-        k.jacobian, [[1, -1, -d], [1, 1, d], [1, 1, -d], [1, -1, d]]
-    )
+    np.testing.assert_array_equal(k.jacobian, [[1, -1, -d], [1, 1, d], [1, 1, -d], [1, -1, d]])
     r = 0.030
     expected = (r / 4) * np.array([[1, 1, 1, 1], [-1, 1, 1, -1], [-1 / d, 1 / d, -1 / d, 1 / d]])
     np.testing.assert_allclose(k.pseudo_inverse, expected, rtol=1e-15)

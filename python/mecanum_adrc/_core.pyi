@@ -227,6 +227,25 @@ class Controller:
         """One control period: measured pose y (m, m, rad), reference position (m, m, rad),
         velocity (m/s, m/s, rad/s, default 0) and acceleration (m/s^2, m/s^2, rad/s^2, default 0).
         Returns the generalized force tau (N, N, N m), world frame, to hold until the next step."""
+    def step_into(
+        self,
+        out: NDArray[np.float64],
+        y: _Vec,
+        pos_ref: _Vec,
+        vel_ref: _Vec | None = None,
+        acc_ref: _Vec | None = None,
+    ) -> None:
+        """:meth:`step` writing tau (N, N, N m) into ``out`` (a contiguous, writeable float64
+        array of shape (3,)) instead of allocating a new array: the cheapest call in a loop."""
+    def step_batch(
+        self,
+        y: ArrayLike,
+        pos_ref: ArrayLike,
+        vel_ref: ArrayLike | None = None,
+        acc_ref: ArrayLike | None = None,
+    ) -> _F:
+        """One :meth:`step` per row of (N, 3) arrays (measurements and reference, e.g. a logged
+        run), in Rust with the GIL released; returns tau, shape (N, 3) (N, N, N m)."""
     def reset(self, y0: _Vec | None = None, v0: _Vec | None = None) -> None:
         """Observer at pose y0 (m, m, rad; default 0) with velocity v0 (default 0), filter at
         rest, no previous force."""

@@ -118,6 +118,7 @@ pub struct Controller {
     options: ControllerOptions,
     m: Vector3<f64>,
     mu: Vector3<f64>,
+    m_c3: Vector3<f64>,
     observer: Observer,
     filter: Butterworth3,
     tau_prev: Vector3<f64>,
@@ -138,6 +139,7 @@ impl Controller {
             options,
             m: robot.inertia(),
             mu: robot.friction(),
+            m_c3: robot.inertia().component_mul(&gains.observer.c3),
             observer: Observer::new(&robot, gains.observer, dt, options.observer)?,
             filter: Butterworth3::new(gains.cutoff.into(), dt)?,
             tau_prev: Vector3::zeros(),
@@ -169,10 +171,7 @@ impl Controller {
         let s = self.observer.update(y, &self.tau_prev);
         let z = self.filter.step(&s);
         self.filter_output = z;
-        self.gamma_hat = self
-            .m
-            .component_mul(&self.gains.observer.c3)
-            .component_mul(&z);
+        self.gamma_hat = self.m_c3.component_mul(&z);
         let x2 = self.observer.x2();
         let e1 = y - pos_ref;
         let e2 = x2 - vel_ref;
@@ -207,6 +206,19 @@ impl Controller {
             }
         }
         Ok(self.step(y, pos_ref, vel_ref, acc_ref))
+    }
+
+    /// Steps once per row of flat row-major `N x 3` slices (equal lengths, a multiple of 3);
+    /// returns the forces, `N x 3` row-major. Rows beyond the shortest slice are ignored.
+    pub fn step_batch(&mut self, y: &[f64], pos: &[f64], vel: &[f64], acc: &[f64]) -> Vec<f64> {
+        let n = y.len().min(pos.len()).min(vel.len()).min(acc.len()) / 3;
+        let row = |a: &[f64], k: usize| Vector3::new(a[3 * k], a[3 * k + 1], a[3 * k + 2]);
+        let mut out = Vec::with_capacity(3 * n);
+        for k in 0..n {
+            let tau = self.step(&row(y, k), &row(pos, k), &row(vel, k), &row(acc, k));
+            out.extend_from_slice(tau.as_slice());
+        }
+        out
     }
 
     /// Tells the observer which force was actually applied over the period that the last `step`

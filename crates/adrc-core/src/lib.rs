@@ -21,21 +21,31 @@
 //! ```
 
 pub mod butterworth;
+pub mod contact;
 pub mod controller;
 pub mod error;
 pub mod integrator;
 pub mod kinematics;
 pub mod model;
+pub mod motor;
 pub mod observer;
 pub mod plant;
+pub mod rng;
+pub mod sensors;
 pub mod sim;
+pub mod wheeled;
 
 pub use butterworth::{Biquad, Butterworth3};
+pub use contact::{Contact, WheelGeometry};
 pub use controller::{Controller, ControllerOptions, Gains};
 pub use error::{AdrcError, Result};
 pub use integrator::Integrator;
 pub use kinematics::{body_to_world, rotation, world_to_body, Kinematics, WHEEL_NAMES};
 pub use model::{Robot, Uncertainty};
+pub use motor::{Motor, MotorDatasheet};
 pub use observer::{sign, Observer, ObserverGains, ObserverKind};
 pub use plant::{Disturbance, PaperPlant, PaperPlantConfig, Plant, WheelSignals};
+pub use rng::{Rng, SplitMix64};
+pub use sensors::{PoseSource, SensorState, Sensors};
 pub use sim::{simulate, Reference, SimResult};
+pub use wheeled::{EquivalentModel, Multipliers, WheeledPlant, WheeledPlantConfig};

@@ -95,10 +95,12 @@ pub struct Observer {
     gains: ObserverGains,
     mu: Vector3<f64>,
     b: Vector3<f64>,
-    // Implicit-form constants (section 4.1): g = 1 + a dt, A, h = C3 dt² / g.
-    g: Vector3<f64>,
-    big_a: Vector3<f64>,
+    // Implicit-form constants (section 4.1): g = 1 + a dt, A, h = C3 dt² / g, and the
+    // reciprocals the step multiplies by (no division in the per-step path).
+    inv_g: Vector3<f64>,
+    inv_big_a: Vector3<f64>,
     h: Vector3<f64>,
+    inv_h: Vector3<f64>,
     x1: Vector3<f64>,
     x2: Vector3<f64>,
     e_prev: Vector3<f64>,
@@ -124,9 +126,10 @@ impl Observer {
             gains,
             mu,
             b,
-            g,
-            big_a,
+            inv_g: g.map(|x| 1.0 / x),
+            inv_big_a: big_a.map(|x| 1.0 / x),
             h,
+            inv_h: h.map(|x| if x > 0.0 { 1.0 / x } else { 0.0 }),
             x1: Vector3::zeros(),
             x2: Vector3::zeros(),
             e_prev: Vector3::zeros(),
@@ -167,19 +170,17 @@ impl Observer {
             }
             ObserverKind::Implicit => {
                 for i in 0..3 {
-                    let (g, h) = (self.g[i], self.h[i]);
-                    let w =
-                        y[i] - self.x1[i] - dt * (self.x2[i] + dt * self.b[i] * tau_prev[i]) / g;
+                    let (inv_g, h) = (self.inv_g[i], self.h[i]);
+                    let bt = self.b[i] * tau_prev[i];
+                    let w = y[i] - self.x1[i] - dt * (self.x2[i] + dt * bt) * inv_g;
                     let e = if h > 0.0 && w.abs() <= h {
-                        s[i] = w / h;
+                        s[i] = w * self.inv_h[i];
                         0.0
                     } else {
                         s[i] = sign(w);
-                        (w - h * s[i]) / self.big_a[i]
+                        (w - h * s[i]) * self.inv_big_a[i]
                     };
-                    self.x2[i] = (self.x2[i]
-                        + dt * (self.b[i] * tau_prev[i] + c2[i] * e + c3[i] * s[i]))
-                        / g;
+                    self.x2[i] = (self.x2[i] + dt * (bt + c2[i] * e + c3[i] * s[i])) * inv_g;
                     self.x1[i] = y[i] - e;
                     self.e_prev[i] = e;
                 }

@@ -157,7 +157,7 @@ pub struct PaperPlant {
     config: PaperPlantConfig,
     dt: f64,
     h: f64,
-    m_true: Vector3<f64>,
+    inv_m_true: Vector3<f64>,
     mu_true: Vector3<f64>,
     q: Vector3<f64>,
     qd: Vector3<f64>,
@@ -182,7 +182,7 @@ impl PaperPlant {
         Ok(Self {
             h: dt / config.substeps as f64,
             dt,
-            m_true,
+            inv_m_true: m_true.map(|x| 1.0 / x),
             mu_true,
             config,
             q: Vector3::zeros(),
@@ -194,7 +194,7 @@ impl PaperPlant {
     #[inline]
     fn accel(&self, k: usize, t: f64, qd: &Vector3<f64>, tau: &Vector3<f64>) -> Vector3<f64> {
         (tau + self.config.disturbance.at(k, t) - self.mu_true.component_mul(qd))
-            .component_div(&self.m_true)
+            .component_mul(&self.inv_m_true)
     }
 
     /// The configuration.

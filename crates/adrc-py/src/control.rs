@@ -5,7 +5,7 @@ use nalgebra::Vector3;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 
-use crate::convert::{array, vec3_or, vec_n};
+use crate::convert::{array, array_n3, rows3, vec3_or, vec_n, write3};
 use crate::errors::core;
 use crate::types::{PyGains, PyRobot};
 
@@ -56,6 +56,64 @@ impl PyController {
         let a = vec3_or(acc_ref, "acc_ref", [0.0; 3])?;
         let tau = self.inner.step(&y, &p, &v, &a);
         Ok(array(py, tau.as_slice()))
+    }
+
+    /// `step` writing tau into `out` (float64, shape (3,)) instead of a new array.
+    #[pyo3(signature = (out, y, pos_ref, vel_ref=None, acc_ref=None))]
+    fn step_into(
+        &mut self,
+        out: &Bound<'_, PyAny>,
+        y: &Bound<'_, PyAny>,
+        pos_ref: &Bound<'_, PyAny>,
+        vel_ref: Option<&Bound<'_, PyAny>>,
+        acc_ref: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let y = Vector3::from(vec_n::<3>(y, "y")?);
+        let p = Vector3::from(vec_n::<3>(pos_ref, "pos_ref")?);
+        let v = vec3_or(vel_ref, "vel_ref", [0.0; 3])?;
+        let a = vec3_or(acc_ref, "acc_ref", [0.0; 3])?;
+        let tau = self.inner.step(&y, &p, &v, &a);
+        write3(out, "out", tau.as_slice())
+    }
+
+    /// Steps once per row of (N, 3) arrays (a logged run, a batch); returns tau (N, 3).
+    #[pyo3(signature = (y, pos_ref, vel_ref=None, acc_ref=None))]
+    fn step_batch<'py>(
+        &mut self,
+        py: Python<'py>,
+        y: &Bound<'py, PyAny>,
+        pos_ref: &Bound<'py, PyAny>,
+        vel_ref: Option<&Bound<'py, PyAny>>,
+        acc_ref: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let y = rows3(py, y, "y")?;
+        let p = rows3(py, pos_ref, "pos_ref")?;
+        let n = y.len();
+        let zeros = || vec![0.0; n];
+        let v = match vel_ref {
+            Some(o) if !o.is_none() => rows3(py, o, "vel_ref")?,
+            _ => zeros(),
+        };
+        let a = match acc_ref {
+            Some(o) if !o.is_none() => rows3(py, o, "acc_ref")?,
+            _ => zeros(),
+        };
+        for (name, len) in [
+            ("pos_ref", p.len()),
+            ("vel_ref", v.len()),
+            ("acc_ref", a.len()),
+        ] {
+            if len != n {
+                return Err(crate::errors::shape(
+                    name,
+                    &format!("shape ({}, 3) like y", n / 3),
+                    format!("shape ({}, 3)", len / 3),
+                ));
+            }
+        }
+        let ctrl = &mut self.inner;
+        let tau = py.detach(|| ctrl.step_batch(&y, &p, &v, &a));
+        array_n3(py, tau)
     }
 
     /// Observer at y0 (m, m, rad) with velocity v0 (default 0), filter at rest.

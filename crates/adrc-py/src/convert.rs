@@ -42,18 +42,25 @@ pub fn scalar_or(
 pub fn vec_n<const N: usize>(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<[f64; N]> {
     let mut out = [0.0; N];
     if let Ok(arr) = obj.cast::<PyArray1<f64>>() {
-        // Fast path: a float64 vector, contiguous or not.
-        let ro = arr.readonly();
-        let view = ro.as_array();
-        if view.len() != N {
+        // Fast path: a float64 vector, read element by element (any stride) without taking a
+        // rust-numpy borrow, whose bookkeeping costs more than the whole control step.
+        if arr.len() != N {
             return Err(shape(
                 name,
                 &format!("shape ({N},)"),
-                format!("shape ({},)", view.len()),
+                format!("shape ({},)", arr.len()),
             ));
         }
-        for (o, x) in out.iter_mut().zip(view.iter()) {
-            *o = *x;
+        if arr.is_contiguous() {
+            // SAFETY: the GIL is held, no Python code runs while the slice lives (three values
+            // are copied out at once), and this crate keeps no mutable borrow of any array
+            // across calls, so nothing can write the data meanwhile.
+            let data = unsafe { arr.as_slice() }.map_err(|e| shape(name, "contiguous data", e))?;
+            out.copy_from_slice(data);
+        } else {
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = arr.get_owned([i]).unwrap_or(f64::NAN);
+            }
         }
     } else {
         if let Ok(arr) = obj.cast::<PyUntypedArray>() {
@@ -145,6 +152,31 @@ pub fn rows3(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &'static str) -> PyRe
         core(adrc_core::error::finite(name, x))?;
     }
     Ok(data)
+}
+
+/// Writes three values into a preallocated writeable float64 array of shape (3,).
+pub fn write3(out: &Bound<'_, PyAny>, name: &'static str, v: &[f64]) -> PyResult<()> {
+    let arr = out
+        .cast::<PyArray1<f64>>()
+        .map_err(|_| type_error(name, "a float64 numpy array of shape (3,)", type_name(out)))?;
+    if arr.len() != 3 {
+        return Err(shape(name, "shape (3,)", format!("shape ({},)", arr.len())));
+    }
+    // SAFETY: reading the flags of a live array object (the GIL is held).
+    let writeable =
+        unsafe { (*arr.as_array_ptr()).flags & numpy::npyffi::NPY_ARRAY_WRITEABLE != 0 };
+    if !arr.is_contiguous() || !writeable {
+        return Err(type_error(
+            name,
+            "a contiguous, writeable array",
+            "a view that is not",
+        ));
+    }
+    // SAFETY: as in `vec_n`: the GIL is held, no Python code runs during the write, and no
+    // other borrow of the array is held by this crate.
+    let data = unsafe { arr.as_slice_mut() }.map_err(|e| shape(name, "contiguous data", e))?;
+    data.copy_from_slice(v);
+    Ok(())
 }
 
 /// A new 1-D float64 array.

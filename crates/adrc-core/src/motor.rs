@@ -1,0 +1,328 @@
+//! DC gear motor of one wheel: armature, gearbox and friction (the forward model the plant
+//! integrates), and the inverse model of the motor driver (wheel torque demand -> voltage).
+//! See `docs/plant.md`, section 2.
+//!
+//! Armature without inductance (L/R is well below the 1 ms control period): `i = (V - Ke w_m) / R`.
+//! Motor-shaft torque `Kt i - f(w_m)`, friction `f(w) = tau_c tanh(w / w_eps) + b w`. The gearbox
+//! multiplies the net torque by `eta G` in both power directions (a constant-efficiency model),
+//! and the rotor inertia reflects to the wheel as `eta G² J_r`. `w_m = G w_wheel`.
+
+use crate::error::{finite, non_negative, positive, AdrcError, Result};
+
+/// Datasheet values of a DC gear motor, from which [`Motor`] is derived (`docs/plant.md`, 2.1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotorDatasheet {
+    /// Rated (test) voltage (V).
+    pub voltage: f64,
+    /// No-load speed at the gearbox output (rad/s).
+    pub no_load_speed: f64,
+    /// No-load current (A).
+    pub no_load_current: f64,
+    /// Stall current (A).
+    pub stall_current: f64,
+    /// Stall torque at the gearbox output (N m).
+    pub stall_torque: f64,
+    /// Gear ratio G (motor turns per output turn).
+    pub gear_ratio: f64,
+    /// Gearbox efficiency eta, in (0, 1].
+    pub efficiency: f64,
+    /// Share of the no-load friction torque that is viscous, in [0, 1] (the rest is Coulomb).
+    pub viscous_fraction: f64,
+    /// Rotor inertia J_r on the motor side (kg m²).
+    pub rotor_inertia: f64,
+}
+
+impl MotorDatasheet {
+    /// The default class: a 12 V, 47:1, 25 mm brushed gear motor (220 rpm and 0.3 A at no load,
+    /// 5 A and 1.5 N m at stall), eta = 0.65 (four spur stages of about 0.9), half of the no-load
+    /// loss viscous, J_r = 3e-7 kg m² (typical of 24-28 mm can motors).
+    pub const DEFAULT: Self = Self {
+        voltage: 12.0,
+        no_load_speed: 220.0 * std::f64::consts::PI / 30.0,
+        no_load_current: 0.3,
+        stall_current: 5.0,
+        stall_torque: 1.5,
+        gear_ratio: 47.0,
+        efficiency: 0.65,
+        viscous_fraction: 0.5,
+        rotor_inertia: 3e-7,
+    };
+
+    /// Validates the datasheet and derives the motor constants:
+    ///
+    /// ```text
+    /// R   = V / I_stall
+    /// Ke  = (V - R I_nl) / (G w_nl)
+    /// Kt  = tau_stall / (eta G (I_stall - (1 - f_v) I_nl))      (stall: Kt I_stall - tau_c = tau_stall / (eta G))
+    /// tau_c = (1 - f_v) Kt I_nl,   b = f_v Kt I_nl / (G w_nl)   (no load: Kt I_nl = tau_c + b G w_nl)
+    /// ```
+    ///
+    /// # Errors
+    /// A value non-finite or out of range (names as the fields), or `stall_current <=
+    /// no_load_current`.
+    pub fn motor(&self) -> Result<Motor> {
+        positive("voltage", self.voltage)?;
+        positive("no_load_speed", self.no_load_speed)?;
+        positive("no_load_current", self.no_load_current)?;
+        positive("stall_current", self.stall_current)?;
+        positive("stall_torque", self.stall_torque)?;
+        positive("gear_ratio", self.gear_ratio)?;
+        unit_interval("efficiency", self.efficiency, false)?;
+        unit_interval("viscous_fraction", self.viscous_fraction, true)?;
+        non_negative("rotor_inertia", self.rotor_inertia)?;
+        if self.stall_current <= self.no_load_current {
+            return Err(AdrcError::OutOfRange {
+                name: "stall_current",
+                expected: format!("> no_load_current = {}", self.no_load_current),
+                value: self.stall_current,
+            });
+        }
+        let m = self.derive();
+        m.validate()?;
+        Ok(m)
+    }
+
+    fn derive(&self) -> Motor {
+        let g = self.gear_ratio;
+        let r = self.voltage / self.stall_current;
+        let ke = (self.voltage - r * self.no_load_current) / (g * self.no_load_speed);
+        let fv = self.viscous_fraction;
+        let kt = self.stall_torque
+            / (self.efficiency * g * (self.stall_current - (1.0 - fv) * self.no_load_current));
+        let loss = kt * self.no_load_current;
+        Motor {
+            resistance: r,
+            torque_constant: kt,
+            back_emf_constant: ke,
+            gear_ratio: g,
+            efficiency: self.efficiency,
+            coulomb_friction: (1.0 - fv) * loss,
+            viscous_friction: fv * loss / (g * self.no_load_speed),
+            rotor_inertia: self.rotor_inertia,
+            friction_smoothing: Motor::DEFAULT_FRICTION_SMOOTHING,
+        }
+    }
+}
+
+impl Default for MotorDatasheet {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+fn unit_interval(name: &'static str, x: f64, closed_at_zero: bool) -> Result<f64> {
+    finite(name, x)?;
+    let ok = x <= 1.0 && (x > 0.0 || (closed_at_zero && x == 0.0));
+    if ok {
+        Ok(x)
+    } else {
+        Err(AdrcError::OutOfRange {
+            name,
+            expected: if closed_at_zero {
+                "in [0, 1]".into()
+            } else {
+                "in (0, 1]".into()
+            },
+            value: x,
+        })
+    }
+}
+
+/// Physical constants of one DC gear motor (SI units; "motor shaft" before the gearbox).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Motor {
+    /// Armature resistance R (ohm).
+    pub resistance: f64,
+    /// Torque constant Kt (N m / A), motor shaft.
+    pub torque_constant: f64,
+    /// Back-EMF constant Ke (V s / rad), motor shaft.
+    pub back_emf_constant: f64,
+    /// Gear ratio G.
+    pub gear_ratio: f64,
+    /// Gearbox efficiency eta in (0, 1].
+    pub efficiency: f64,
+    /// Coulomb friction tau_c (N m), motor shaft.
+    pub coulomb_friction: f64,
+    /// Viscous friction b (N m s / rad), motor shaft.
+    pub viscous_friction: f64,
+    /// Rotor inertia J_r (kg m²), motor shaft.
+    pub rotor_inertia: f64,
+    /// Speed scale w_eps of the regularized Coulomb friction `tau_c tanh(w_m / w_eps)` (rad/s,
+    /// motor shaft).
+    pub friction_smoothing: f64,
+}
+
+impl Motor {
+    /// Default w_eps: 1 rad/s at the motor shaft, 0.1 % of the no-load speed.
+    pub const DEFAULT_FRICTION_SMOOTHING: f64 = 1.0;
+
+    /// Checks every constant (finite; R, Kt, Ke, G, w_eps > 0; eta in (0, 1]; frictions and
+    /// J_r >= 0).
+    ///
+    /// # Errors
+    /// [`AdrcError`] naming the field.
+    pub fn validate(&self) -> Result<()> {
+        positive("resistance", self.resistance)?;
+        positive("torque_constant", self.torque_constant)?;
+        positive("back_emf_constant", self.back_emf_constant)?;
+        positive("gear_ratio", self.gear_ratio)?;
+        unit_interval("efficiency", self.efficiency, false)?;
+        non_negative("coulomb_friction", self.coulomb_friction)?;
+        non_negative("viscous_friction", self.viscous_friction)?;
+        non_negative("rotor_inertia", self.rotor_inertia)?;
+        positive("friction_smoothing", self.friction_smoothing)?;
+        Ok(())
+    }
+
+    /// Friction torque (N m) at motor speed `wm` (rad/s), motor shaft.
+    #[inline]
+    pub fn friction(&self, wm: f64) -> f64 {
+        self.coulomb_friction * (wm / self.friction_smoothing).tanh() + self.viscous_friction * wm
+    }
+
+    /// Forward model: (torque at the wheel (N m), armature current (A)) at armature voltage `v`
+    /// (V) and wheel rate `w` (rad/s); the rotor inertia is not included (see
+    /// [`Self::reflected_inertia`]).
+    #[inline]
+    pub fn wheel_torque(&self, v: f64, w: f64) -> (f64, f64) {
+        let wm = self.gear_ratio * w;
+        let i = (v - self.back_emf_constant * wm) / self.resistance;
+        let t = self.efficiency
+            * self.gear_ratio
+            * (self.torque_constant * i - self.friction(wm));
+        (t, i)
+    }
+
+    /// Inverse model of the driver: the voltage (V, unsaturated) that delivers wheel torque `t`
+    /// (N m) at the measured wheel rate `w` (rad/s), `V = R i + Ke w_m` with
+    /// `i = (t / (eta G) + f(w_m)) / Kt`; the friction term only when `compensate`.
+    #[inline]
+    pub fn voltage_for(&self, t: f64, w: f64, compensate: bool) -> f64 {
+        let wm = self.gear_ratio * w;
+        let mut tm = t / (self.efficiency * self.gear_ratio);
+        if compensate {
+            tm += self.friction(wm);
+        }
+        self.resistance * tm / self.torque_constant + self.back_emf_constant * wm
+    }
+
+    /// The exact inverse of [`Self::voltage_for`]: the wheel torque (N m) the driver's model
+    /// expects from voltage `v` at the measured rate `w`.
+    #[inline]
+    pub fn expected_torque(&self, v: f64, w: f64, compensate: bool) -> f64 {
+        let wm = self.gear_ratio * w;
+        let mut tm = self.torque_constant * (v - self.back_emf_constant * wm) / self.resistance;
+        if compensate {
+            tm -= self.friction(wm);
+        }
+        self.efficiency * self.gear_ratio * tm
+    }
+
+    /// Rotor inertia reflected to the wheel, `eta G² J_r` (kg m²).
+    pub fn reflected_inertia(&self) -> f64 {
+        self.efficiency * self.gear_ratio * self.gear_ratio * self.rotor_inertia
+    }
+
+    /// Speed-dependence of the delivered torque at fixed voltage, at the wheel:
+    /// `eta G² (Kt Ke / R + b)` (N m s/rad); with `viscous = false` the back-EMF part only.
+    pub fn emf_damping(&self, viscous: bool) -> f64 {
+        let b = if viscous { self.viscous_friction } else { 0.0 };
+        self.efficiency
+            * self.gear_ratio
+            * self.gear_ratio
+            * (self.torque_constant * self.back_emf_constant / self.resistance + b)
+    }
+
+    /// Steady wheel rate (rad/s) with no load at voltage `v` (V), taking `tanh = 1` (valid when
+    /// `G w >> w_eps`): `(Kt v / R - tau_c) / (G (Kt Ke / R + b))`; 0 if friction wins.
+    pub fn no_load_wheel_rate(&self, v: f64) -> f64 {
+        let drive = self.torque_constant * v.abs() / self.resistance - self.coulomb_friction;
+        if drive <= 0.0 {
+            return 0.0;
+        }
+        let damp = self.torque_constant * self.back_emf_constant / self.resistance
+            + self.viscous_friction;
+        (drive / (self.gear_ratio * damp)).copysign(v)
+    }
+
+    /// Wheel torque at stall (N m) at voltage `v` >= 0: `eta G (Kt v / R - tau_c)`.
+    pub fn stall_wheel_torque(&self, v: f64) -> f64 {
+        self.efficiency
+            * self.gear_ratio
+            * (self.torque_constant * v / self.resistance - self.coulomb_friction)
+    }
+}
+
+impl Default for Motor {
+    /// [`MotorDatasheet::DEFAULT`] derived.
+    fn default() -> Self {
+        MotorDatasheet::DEFAULT.derive()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn datasheet_round_trip() {
+        let d = MotorDatasheet::DEFAULT;
+        let m = d.motor().unwrap();
+        assert_eq!(m, Motor::default());
+        assert!((m.resistance - 2.4).abs() < 1e-15);
+        // No load: zero output torque at w_nl and V, current I_nl.
+        let (t, i) = m.wheel_torque(d.voltage, d.no_load_speed);
+        assert!(t.abs() < 1e-12 && (i - d.no_load_current).abs() < 1e-12);
+        assert!((m.no_load_wheel_rate(d.voltage) - d.no_load_speed).abs() < 1e-9);
+        // Stall: tanh(0) = 0 leaves no Coulomb term in the forward model at exactly w = 0, so
+        // check the formula that takes the friction at break-away.
+        assert!((m.stall_wheel_torque(d.voltage) - d.stall_torque).abs() < 1e-12);
+        // Kt and Ke from independent data agree within 3 % (SI: ideally equal).
+        assert!((m.torque_constant / m.back_emf_constant - 1.0).abs() < 0.03);
+    }
+
+    #[test]
+    fn inverse_model_inverts() {
+        let m = Motor::default();
+        for comp in [false, true] {
+            for (t, w) in [(0.3, 5.0), (-0.2, -10.0), (0.05, 0.0)] {
+                let v = m.voltage_for(t, w, comp);
+                assert!((m.expected_torque(v, w, comp) - t).abs() < 1e-12);
+            }
+        }
+        // With compensation and the true speed the forward model delivers the demand.
+        let v = m.voltage_for(0.4, 12.0, true);
+        assert!((m.wheel_torque(v, 12.0).0 - 0.4).abs() < 1e-12);
+    }
+
+    #[test]
+    fn rejects_bad_values() {
+        let bad = MotorDatasheet {
+            stall_current: 0.2,
+            ..MotorDatasheet::DEFAULT
+        };
+        assert!(matches!(
+            bad.motor(),
+            Err(AdrcError::OutOfRange {
+                name: "stall_current",
+                ..
+            })
+        ));
+        let bad = MotorDatasheet {
+            efficiency: 1.2,
+            ..MotorDatasheet::DEFAULT
+        };
+        assert!(bad.motor().is_err());
+        let m = Motor {
+            resistance: -1.0,
+            ..Motor::default()
+        };
+        assert!(matches!(
+            m.validate(),
+            Err(AdrcError::NonPositive {
+                name: "resistance",
+                ..
+            })
+        ));
+    }
+}

@@ -1,0 +1,74 @@
+"""The call forms of Controller.step agree with each other, and copies are independent."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+
+from mecanum_adrc import Controller, InvalidTypeError, ShapeError
+
+
+def stream(n=500, seed=3):
+    rng = np.random.default_rng(seed)
+    y = np.cumsum(rng.normal(0, 1e-4, (n, 3)), axis=0)
+    p = np.tile([-0.1, 0.1, 0.05], (n, 1))
+    v = rng.normal(0, 0.01, (n, 3))
+    a = rng.normal(0, 0.1, (n, 3))
+    return y, p, v, a
+
+
+@pytest.mark.parametrize("observer", ["implicit", "explicit"])
+def test_step_into_and_step_batch_equal_step(observer):
+    y, p, v, a = stream()
+    one, into, batch = (Controller(observer=observer) for _ in range(3))
+    out = np.empty(3)
+    expected = []
+    for k in range(len(y)):
+        expected.append(one.step(y[k], p[k], v[k], a[k]))
+        into.step_into(out, y[k], p[k], v[k], a[k])
+        np.testing.assert_array_equal(out, expected[-1])
+    np.testing.assert_array_equal(batch.step_batch(y, p, v, a), np.array(expected))
+    np.testing.assert_array_equal(batch.x2_hat, one.x2_hat)
+
+
+def test_defaults_of_vel_and_acc_are_zero():
+    y, p, _, _ = stream(50)
+    a, b = Controller(), Controller()
+    z = np.zeros(3)
+    for k in range(50):
+        np.testing.assert_array_equal(a.step(y[k], p[k]), b.step(y[k], p[k], z, z))
+
+
+def test_lists_tuples_int_and_strided_inputs_are_accepted():
+    c = Controller()
+    ref = np.zeros((3, 2))[:, 0]  # a non-contiguous view
+    ints = np.zeros(3, dtype=np.int64)
+    np.testing.assert_array_equal(c.step([0, 0, 0], (0.0, 0.0, 0.0)), c.step(ints, ref))
+
+
+def test_step_into_rejects_bad_outputs():
+    c = Controller()
+    with pytest.raises(ShapeError, match="out"):
+        c.step_into(np.empty(4), [0, 0, 0], [0, 0, 0])
+    with pytest.raises(InvalidTypeError, match="out"):
+        c.step_into(np.empty(3, dtype=np.float32), [0, 0, 0], [0, 0, 0])
+    ro = np.empty(3)
+    ro.setflags(write=False)
+    with pytest.raises(InvalidTypeError, match="out"):
+        c.step_into(ro, [0, 0, 0], [0, 0, 0])
+
+
+def test_step_batch_rejects_mismatched_lengths():
+    with pytest.raises(ShapeError, match="pos_ref"):
+        Controller().step_batch(np.zeros((5, 3)), np.zeros((4, 3)))
+
+
+def test_copy_is_independent():
+    c = Controller()
+    c.step([0.01, 0, 0], [0, 0, 0])
+    d = copy.copy(c)
+    np.testing.assert_array_equal(d.x1_hat, c.x1_hat)
+    d.step([0.5, 0, 0], [0, 0, 0])
+    assert not np.array_equal(d.x1_hat, c.x1_hat)
