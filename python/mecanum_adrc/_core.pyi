@@ -15,6 +15,7 @@ __all__ = [
     "Kinematics",
     "PaperPlant",
     "Robot",
+    "monte_carlo_trials",
     "simulate",
 ]
 
@@ -370,3 +371,26 @@ def simulate(
     q0: _Vec | None = None,
 ) -> dict[str, _F]:
     """Closed-loop run in Rust with the GIL released; use ``mecanum_adrc.simulate``."""
+
+def monte_carlo_trials(
+    controller: Controller,
+    plant: PaperPlant,
+    pos: ArrayLike,
+    vel: ArrayLike,
+    acc: ArrayLike,
+    *,
+    start: _Vec,
+    goal: _Vec,
+    held_scale: _PerAxis,
+    trials: int,
+    seed: int = 0,
+    first: int = 0,
+    threads: int | None = None,
+    mass: float = 0.0,
+    inertia: float = 0.0,
+    friction: float = 0.0,
+    disturbance: _PerAxis | None = None,
+    noise: _PerAxis | None = None,
+) -> dict[str, _F]:
+    """Trials ``first .. first + trials`` of a seeded randomized run, in parallel with the GIL
+    released; per-trial metrics. Use ``mecanum_adrc.montecarlo.monte_carlo``."""

@@ -57,6 +57,44 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--json", type=Path, help="write the numbers to this JSON file")
     c.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
+    m = sub.add_parser(
+        "montecarlo",
+        help="randomized trials of the experiment's move (robustness statistics)",
+        description="Run seeded randomized trials (mass, inertia, friction, disturbance, sensor "
+        "noise) per profile in parallel, print statistics, optionally write a plot and JSON.",
+    )
+    m.add_argument("--config", type=Path, help="TOML file with robot, gains and options")
+    m.add_argument("--trials", type=int, default=1000, help="trials per profile (default 1000)")
+    m.add_argument("--seed", type=int, default=0, help="seed of the run (default 0)")
+    m.add_argument("--threads", type=int, help="worker threads (default: one per core)")
+    m.add_argument(
+        "--profiles",
+        type=lambda s: tuple(x.strip() for x in s.split(",") if x.strip()),
+        help=f"comma-separated subset of {','.join(PROFILE_ORDER)}",
+    )
+    m.add_argument("--mass", type=float, default=0.2, help="relative mass error half-width")
+    m.add_argument("--inertia", type=float, default=0.2, help="relative inertia half-width")
+    m.add_argument("--friction", type=float, default=0.5, help="relative friction half-width")
+    m.add_argument(
+        "--disturbance",
+        type=float,
+        nargs=3,
+        default=(5.0, 5.0, 0.2),
+        metavar=("FX", "FY", "MZ"),
+        help="constant disturbance half-widths (N, N, N m)",
+    )
+    m.add_argument(
+        "--noise",
+        type=float,
+        nargs=3,
+        default=(1e-5, 1e-5, 1e-4),
+        metavar=("SX", "SY", "STH"),
+        help="measurement noise standard deviations (m, m, rad)",
+    )
+    m.add_argument("--out", type=Path, help="directory for montecarlo.png")
+    m.add_argument("--json", type=Path, help="write the statistics to this JSON file")
+    m.add_argument("--quiet", action="store_true", help="no tables and no progress bar")
+
     g = sub.add_parser("config", help="show or write the embedded default configuration")
     g.add_argument(
         "--dump",
@@ -205,6 +243,73 @@ def _compare(args: argparse.Namespace) -> int:
     return 0
 
 
+def _montecarlo(args: argparse.Namespace) -> int:
+    import json
+
+    from .montecarlo import Randomization, run_monte_carlo
+
+    t0 = time.perf_counter()
+    cfg = load_config(args.config) if args.config else default_config()
+    rnd = Randomization(
+        mass=args.mass,
+        inertia=args.inertia,
+        friction=args.friction,
+        disturbance=tuple(args.disturbance),
+        noise=tuple(args.noise),
+    )
+    results = run_monte_carlo(
+        cfg,
+        profiles=args.profiles,
+        show_progress=not args.quiet,
+        trials=args.trials,
+        seed=args.seed,
+        threads=args.threads,
+        randomization=rnd,
+    )
+    summaries = {k: r.summary() for k, r in results.items()}
+    if not args.quiet:
+        kinds = list(results)
+        from .experiments import LABELS
+
+        rows = []
+        for col in ("overshoot_pct", "rmse", "max_abs_error", "final_error", "peak_abs_tau"):
+            for a in ("x", "y", "theta"):
+                cells = []
+                for k in kinds:
+                    st = summaries[k][f"{col}_{a}"]
+                    cells.append(f"{_fmt(st['mean'])} ({_fmt(st['p95'])})")
+                rows.append((f"{col}({a})", cells))
+        print()
+        print(
+            _table(
+                f"Monte-Carlo, {args.trials} trials per profile, seed {args.seed}: "
+                "mean (95th percentile)",
+                rows,
+                [LABELS[k] for k in kinds],
+            )
+        )
+    if args.json is not None:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        doc = {
+            "schema": "mecanum-adrc/montecarlo/1",
+            "trials": args.trials,
+            "seed": args.seed,
+            "randomization": dataclasses.asdict(rnd),
+            "config": cfg.to_dict(),
+            "summary": summaries,
+        }
+        args.json.write_text(json.dumps(doc, indent=2) + "\n")
+    if args.out is not None:
+        from .plotting import plot_monte_carlo
+
+        path = plot_monte_carlo(results, args.out)
+        if not args.quiet:
+            print(f"figure: {path}")
+    if not args.quiet:
+        print(f"({time.perf_counter() - t0:.2f} s)")
+    return 0
+
+
 def _config(args: argparse.Namespace) -> int:
     text = dump_config()
     if args.dump in (None, "-"):
@@ -220,6 +325,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.command == "compare":
             return _compare(args)
+        if args.command == "montecarlo":
+            return _montecarlo(args)
         return _config(args)
     except (MecanumAdrcError, ValueError, TypeError, OSError) as exc:
         print(f"mecanum-adrc: error: {exc}", file=sys.stderr)

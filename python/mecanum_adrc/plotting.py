@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:  # pragma: no cover
     from .experiments import ComparisonResult
 
-__all__ = ["plot_comparison", "plot_error_history", "plot_response"]
+__all__ = ["plot_comparison", "plot_error_history", "plot_monte_carlo", "plot_response"]
 
 _UNITS = ("x (m)", "y (m)", "theta (rad)")
 
@@ -109,3 +109,33 @@ def plot_comparison(result: ComparisonResult, out_dir: str | Path) -> list[Path]
     plt.close(fig)
     paths.append(path)
     return paths
+
+
+def plot_monte_carlo(results, out_dir: str | Path) -> Path:
+    """Distributions of overshoot and RMSE per profile and axis (box plots), from
+    :func:`mecanum_adrc.montecarlo.run_monte_carlo`; writes ``montecarlo.png``."""
+    from .experiments import LABELS
+
+    plt = _pyplot()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    kinds = list(results)
+    fig, axes = plt.subplots(2, 3, figsize=(11.0, 6.5), constrained_layout=True)
+    rows = (
+        ("overshoot_pct", ("Mp x (%)", "Mp y (%)", "Mp theta (%)")),
+        ("rmse", ("RMSE x (m)", "RMSE y (m)", "RMSE theta (rad)")),
+    )
+    for r, (key, names) in enumerate(rows):
+        for i in range(3):
+            ax = axes[r, i]
+            data = [results[k].metrics[key][:, i] for k in kinds]
+            ax.boxplot(data, showfliers=True)
+            ax.set_xticks(range(1, len(kinds) + 1), [LABELS[k] for k in kinds], rotation=30)
+            ax.set_ylabel(names[i])
+            ax.grid(True, alpha=0.3)
+    n = results[kinds[0]].trials
+    fig.suptitle(f"Monte-Carlo: {n} randomized trials per profile")
+    path = out / "montecarlo.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

@@ -27,6 +27,7 @@ pub mod error;
 pub mod integrator;
 pub mod kinematics;
 pub mod model;
+pub mod montecarlo;
 pub mod motor;
 pub mod observer;
 pub mod plant;
@@ -42,6 +43,9 @@ pub use error::{AdrcError, Result};
 pub use integrator::Integrator;
 pub use kinematics::{body_to_world, rotation, world_to_body, Kinematics, WHEEL_NAMES};
 pub use model::{Robot, Uncertainty};
+pub use montecarlo::{
+    monte_carlo, run_trial, trial_seed, Move, Noisy, Randomization, TrialMetrics,
+};
 pub use motor::{Motor, MotorDatasheet};
 pub use observer::{sign, Observer, ObserverGains, ObserverKind};
 pub use plant::{Disturbance, PaperPlant, PaperPlantConfig, Plant, WheelSignals};

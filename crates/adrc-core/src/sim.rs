@@ -56,8 +56,18 @@ impl<'a> Reference<'a> {
     }
 
     #[inline]
-    fn row(a: &[f64], k: usize) -> Vector3<f64> {
+    fn row3(a: &[f64], k: usize) -> Vector3<f64> {
         Vector3::new(a[3 * k], a[3 * k + 1], a[3 * k + 2])
+    }
+
+    /// Position, velocity and acceleration of row `k < len()`.
+    #[inline]
+    pub fn row(&self, k: usize) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        (
+            Self::row3(self.pos, k),
+            Self::row3(self.vel, k),
+            Self::row3(self.acc, k),
+        )
     }
 }
 
@@ -139,7 +149,7 @@ pub fn simulate<P: Plant>(
             }
             Vector3::from(q)
         }
-        None => Reference::row(reference.pos, 0),
+        None => reference.row(0).0,
     };
     let mut ctrl = *controller;
     let zero = Vector3::zeros();
@@ -150,12 +160,8 @@ pub fn simulate<P: Plant>(
     for k in 0..n {
         let q = plant.pose();
         let y = plant.measure(k);
-        let tau = ctrl.step(
-            &y,
-            &Reference::row(reference.pos, k),
-            &Reference::row(reference.vel, k),
-            &Reference::row(reference.acc, k),
-        );
+        let (p, v, a) = reference.row(k);
+        let tau = ctrl.step(&y, &p, &v, &a);
         out.time.push(k as f64 * dt);
         push3(&mut out.pose, &q);
         push3(&mut out.measured, &y);

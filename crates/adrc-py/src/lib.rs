@@ -7,6 +7,7 @@ mod control;
 mod convert;
 mod errors;
 mod filter;
+mod montecarlo;
 mod plant;
 mod types;
 
@@ -21,5 +22,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<plant::PyDisturbance>()?;
     m.add_class::<plant::PyPaperPlant>()?;
     m.add_function(wrap_pyfunction!(plant::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(montecarlo::monte_carlo_trials, m)?)?;
     Ok(())
 }

@@ -107,9 +107,9 @@ impl PyDisturbance {
 #[pyclass(name = "PaperPlant", module = "mecanum_adrc._core")]
 #[derive(Clone)]
 pub struct PyPaperPlant {
-    robot: Robot,
-    inner: PaperPlant,
-    dt: f64,
+    pub(crate) robot: Robot,
+    pub(crate) inner: PaperPlant,
+    pub(crate) dt: f64,
     k: usize,
 }
 

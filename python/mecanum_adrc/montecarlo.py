@@ -1,0 +1,245 @@
+"""Monte-Carlo robustness runs: many seeded trials of the paper's move, in parallel in Rust.
+
+The paper's own future work asks for "multiple experimental trials and computing statistical
+metrics to evaluate repeatability and robustness". Each trial draws, from its own seeded generator,
+the true plant's mass and yaw inertia (relative error), friction (relative error per axis), a
+constant external disturbance (uniform per axis) and the measurement-noise stream, then runs the
+closed loop on the Rust side (rayon threads, GIL released) and keeps only its metrics. Trial ``i``
+depends on ``(seed, i)`` alone, so the results are bit-identical whatever the thread count or the
+chunking used for the progress bar.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import _core, metrics, profiles
+from .config import Config, default_config, validate_experiment
+from .exceptions import InvalidParameterError
+
+__all__ = [
+    "MonteCarloResult",
+    "Randomization",
+    "monte_carlo",
+    "run_monte_carlo",
+]
+
+AXES = ("x", "y", "theta")
+#: Per-trial metric arrays: shape (trials, 3), except the wheel ones, shape (trials,).
+PER_AXIS = ("overshoot_pct", "rmse", "max_abs_error", "final_error", "peak_abs_tau")
+SCALARS = ("peak_wheel_slip", "peak_voltage")
+UNITS = {
+    "overshoot_pct": ("%", "%", "%"),
+    "rmse": ("m", "m", "rad"),
+    "max_abs_error": ("m", "m", "rad"),
+    "final_error": ("m", "m", "rad"),
+    "peak_abs_tau": ("N", "N", "N m"),
+    "peak_wheel_slip": "m/s",
+    "peak_voltage": "V",
+}
+
+
+@dataclass(frozen=True)
+class Randomization:
+    """What varies between trials (uniform draws).
+
+    Attributes
+    ----------
+    mass, inertia, friction : float
+        Relative half-widths in [0, 1): the true mass is ``m (1 + u)`` with ``u ~ U(-mass,
+        mass)``, likewise the yaw inertia and each friction coefficient. Defaults 20 %, 20 %, 50 %.
+    disturbance : tuple of 3 floats
+        Constant external disturbance drawn in ``[-d, d]`` per axis (N, N, N m); default
+        (5, 5, 0.2), inside the observer's C3 bound (12.5 N, 12.5 N, 0.48 N m).
+    noise : tuple of 3 floats
+        Standard deviation of Gaussian measurement noise (m, m, rad); default (1e-5, 1e-5, 1e-4).
+    """
+
+    mass: float = 0.2
+    inertia: float = 0.2
+    friction: float = 0.5
+    disturbance: tuple[float, float, float] = (5.0, 5.0, 0.2)
+    noise: tuple[float, float, float] = (1e-5, 1e-5, 1e-4)
+
+
+@dataclass(frozen=True)
+class MonteCarloResult:
+    """Per-trial metrics of one profile: arrays of shape (trials, 3) (x, y, theta), or
+    (trials,) for the wheel metrics (zero on plants without wheels)."""
+
+    profile: str
+    seed: int
+    randomization: Randomization
+    metrics: dict[str, np.ndarray] = field(repr=False)
+
+    @property
+    def trials(self) -> int:
+        """Number of trials."""
+        return int(self.metrics["rmse"].shape[0])
+
+    def to_dict(self) -> dict[str, np.ndarray]:
+        """Flat columns for a DataFrame: ``trial``, then ``<metric>_<axis>`` and the wheel
+        metrics, each of length ``trials`` (``pandas.DataFrame(result.to_dict())``)."""
+        out: dict[str, np.ndarray] = {"trial": np.arange(self.trials)}
+        for key in PER_AXIS:
+            for i, a in enumerate(AXES):
+                out[f"{key}_{a}"] = self.metrics[key][:, i]
+        for key in SCALARS:
+            out[key] = self.metrics[key]
+        return out
+
+    def summary(self) -> dict[str, dict[str, float]]:
+        """Statistics per column of :meth:`to_dict`: mean, std (ddof 1), min, p5, median, p95,
+        max."""
+        stats: dict[str, dict[str, float]] = {}
+        for name, col in self.to_dict().items():
+            if name == "trial":
+                continue
+            c = np.asarray(col, dtype=float)
+            stats[name] = {
+                "mean": float(c.mean()),
+                "std": float(c.std(ddof=1)) if c.size > 1 else 0.0,
+                "min": float(c.min()),
+                "p5": float(np.percentile(c, 5)),
+                "median": float(np.median(c)),
+                "p95": float(np.percentile(c, 95)),
+                "max": float(c.max()),
+            }
+        return stats
+
+
+def _reference(config: Config, kind: str):
+    from .experiments import make_profile
+
+    exp = config.experiment
+    prof = make_profile(kind, exp)
+    t_end = max(exp.duration + exp.settle, prof.duration + exp.settle)
+    return profiles.grid(prof, config.controller.dt, t_end=t_end)
+
+
+def monte_carlo(
+    config: Config | None = None,
+    *,
+    profile: str = "cubic",
+    trials: int = 1000,
+    seed: int = 0,
+    threads: int | None = None,
+    randomization: Randomization | None = None,
+    chunk: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> MonteCarloResult:
+    """Run ``trials`` randomized closed-loop trials of one profile of the experiment's move.
+
+    Parameters
+    ----------
+    config : Config, optional
+        Nominal robot, gains, controller options and the move (default: the embedded one).
+    profile : str
+        One of ``mecanum_adrc.config.PROFILE_ORDER``.
+    trials : int
+        Number of trials (>= 1).
+    seed : int
+        Seed of the run (>= 0); trial ``i`` is seeded from ``(seed, i)``.
+    threads : int, optional
+        Worker threads (default: one per core). The results do not depend on it.
+    randomization : Randomization, optional
+        What varies; default :class:`Randomization()`.
+    chunk : int, optional
+        Trials per call into Rust (for ``progress``); default: all at once without ``progress``,
+        about 2 % of the trials with it. The results do not depend on it.
+    progress : callable, optional
+        Called as ``progress(done, trials)`` after each chunk.
+
+    Returns
+    -------
+    MonteCarloResult
+    """
+    cfg = default_config() if config is None else config
+    exp = cfg.experiment
+    validate_experiment(exp)
+    if exp.plant != "paper":
+        raise InvalidParameterError(
+            f"monte_carlo runs on the 'paper' plant in this version, got plant {exp.plant!r}"
+        )
+    if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
+        raise InvalidParameterError(f"trials must be an integer >= 1, got {trials!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**64:
+        raise InvalidParameterError(f"seed must be an integer in [0, 2**64), got {seed!r}")
+    if threads is not None and (not isinstance(threads, int) or threads < 1):
+        raise InvalidParameterError(f"threads must be an integer >= 1, got {threads!r}")
+    rnd = Randomization() if randomization is None else randomization
+    ref = _reference(cfg, profile)
+    controller = cfg.make_controller()
+    plant = _core.PaperPlant(cfg.robot, dt=cfg.controller.dt)
+    scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
+    if chunk is None:
+        chunk = trials if progress is None else max(1, math.ceil(trials / 50))
+    if chunk < 1:
+        raise InvalidParameterError(f"chunk must be >= 1, got {chunk}")
+    parts: list[dict[str, np.ndarray]] = []
+    done = 0
+    while done < trials:
+        n = min(chunk, trials - done)
+        parts.append(
+            _core.monte_carlo_trials(
+                controller,
+                plant,
+                ref.position,
+                ref.velocity,
+                ref.acceleration,
+                start=exp.start,
+                goal=exp.goal,
+                held_scale=scale,
+                trials=n,
+                seed=seed,
+                first=done,
+                threads=threads,
+                mass=rnd.mass,
+                inertia=rnd.inertia,
+                friction=rnd.friction,
+                disturbance=rnd.disturbance,
+                noise=rnd.noise,
+            )
+        )
+        done += n
+        if progress is not None:
+            progress(done, trials)
+    merged = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+    return MonteCarloResult(profile, seed, rnd, merged)
+
+
+def progress_bar(label: str, stream: Any = None) -> Callable[[int, int], None]:
+    """A text progress bar on ``stream`` (default standard error) for :func:`monte_carlo`."""
+    out = sys.stderr if stream is None else stream
+
+    def update(done: int, total: int) -> None:
+        width = 30
+        filled = int(round(width * done / total))
+        end = "\n" if done >= total else ""
+        out.write(f"\r{label:<16} [{'#' * filled}{'.' * (width - filled)}] {done}/{total}{end}")
+        out.flush()
+
+    return update
+
+
+def run_monte_carlo(
+    config: Config | None = None,
+    *,
+    profiles: Sequence[str] | None = None,
+    show_progress: bool = False,
+    **options: Any,
+) -> dict[str, MonteCarloResult]:
+    """:func:`monte_carlo` for several profiles (default: the experiment's), same seed each."""
+    cfg = default_config() if config is None else config
+    kinds = tuple(cfg.experiment.profiles if profiles is None else profiles)
+    out = {}
+    for kind in kinds:
+        bar = progress_bar(kind) if show_progress else None
+        out[kind] = monte_carlo(cfg, profile=kind, progress=bar, **options)
+    return out
