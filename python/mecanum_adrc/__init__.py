@@ -18,19 +18,26 @@ from __future__ import annotations
 
 from ._core import (
     Butterworth,
+    Contact,
     Controller,
     Disturbance,
     Gains,
     Kinematics,
+    Motor,
+    Multipliers,
     PaperPlant,
     Robot,
+    Sensors,
+    WheeledPlant,
     __version__,
 )
 from .exceptions import InvalidParameterError, InvalidTypeError, MecanumAdrcError, ShapeError
 from .simulation import SimulationResult, simulate
+from .status import Status
 
 __all__ = [
     "Butterworth",
+    "Contact",
     "Controller",
     "Disturbance",
     "Gains",
@@ -38,10 +45,15 @@ __all__ = [
     "InvalidTypeError",
     "Kinematics",
     "MecanumAdrcError",
+    "Motor",
+    "Multipliers",
     "PaperPlant",
     "Robot",
+    "Sensors",
     "ShapeError",
     "SimulationResult",
+    "Status",
+    "WheeledPlant",
     "__version__",
     "simulate",
 ]

@@ -8,18 +8,31 @@ from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "__version__",
+    "STATUS_DT_CLAMPED",
+    "STATUS_INNOVATION_GATED",
+    "STATUS_MEASUREMENT_INVALID",
+    "STATUS_RECOVERING",
     "Butterworth",
+    "Contact",
     "Controller",
     "Disturbance",
     "Gains",
     "Kinematics",
+    "Motor",
+    "Multipliers",
     "PaperPlant",
     "Robot",
+    "Sensors",
+    "WheeledPlant",
     "monte_carlo_trials",
     "simulate",
 ]
 
 __version__: str
+STATUS_MEASUREMENT_INVALID: int
+STATUS_INNOVATION_GATED: int
+STATUS_DT_CLAMPED: int
+STATUS_RECOVERING: int
 
 _Vec = Sequence[float] | NDArray[np.floating]
 _PerAxis = float | Sequence[float] | NDArray[np.floating]
@@ -154,10 +167,10 @@ class Kinematics:
         """Wheel rates (rad/s) of a body twist (m/s, m/s, rad/s)."""
     def body_twist(self, wheel_rates: _Vec) -> _F:
         """Body twist (m/s, m/s, rad/s) of four wheel rates (rad/s), least squares."""
-    def wheel_torques(self, tau: _Vec, theta: float = 0.0) -> _F:
+    def wheel_torques(self, tau: _Vec, theta: float | None = None) -> _F:
         """Minimum-norm wheel torques (N m) for a world-frame generalized force (N, N, N m) at
         heading theta (rad)."""
-    def generalized_force(self, wheel_torques: _Vec, theta: float = 0.0) -> _F:
+    def generalized_force(self, wheel_torques: _Vec, theta: float | None = None) -> _F:
         """World-frame generalized force (N, N, N m) of 4 wheel torques (N m), by virtual work."""
     @staticmethod
     def world_to_body(v: _Vec, theta: float) -> _F:
@@ -207,34 +220,59 @@ class Controller:
         Discretization of the observer (docs/model.md, section 4.1); default "implicit".
     rejection : bool
         Subtract the disturbance estimate from the control law (default True).
+    strict : bool
+        Raise on an invalid or gated measurement instead of holding (default False).
+    dt_min, dt_max : float
+        Range of sample intervals used with timestamps or after held steps (s); default dt/2
+        and 2 dt; outside it the interval is clamped and flagged.
+    innovation_gate : float
+        Largest accepted |y - prediction| per axis (m, m, rad); default inf (off).
+
+    Not thread-safe: one controller belongs to one loop. Calls from several threads are
+    serialized by the GIL (``step_batch`` releases it; a call on the same controller during it
+    raises RuntimeError instead of racing).
     """
 
     def __new__(
         cls,
         robot: Robot | None = None,
         gains: Gains | None = None,
-        dt: float = 0.001,
+        dt: float | None = None,
         *,
-        observer: str = "implicit",
-        rejection: bool = True,
+        observer: str | None = None,
+        rejection: bool | None = None,
+        strict: bool | None = None,
+        dt_min: float | None = None,
+        dt_max: float | None = None,
+        innovation_gate: float | None = None,
     ) -> Controller: ...
     def step(
         self,
-        y: _Vec,
+        y: _Vec | None,
         pos_ref: _Vec,
         vel_ref: _Vec | None = None,
         acc_ref: _Vec | None = None,
+        *,
+        t: float | None = None,
     ) -> _F:
         """One control period: measured pose y (m, m, rad), reference position (m, m, rad),
         velocity (m/s, m/s, rad/s, default 0) and acceleration (m/s^2, m/s^2, rad/s^2, default 0).
-        Returns the generalized force tau (N, N, N m), world frame, to hold until the next step."""
+        Returns the generalized force tau (N, N, N m), world frame, to hold until the next step.
+
+        ``y`` may be None or hold NaN/inf (a sensor dropout): the observer and filter are left
+        untouched, the last output is returned and :attr:`status` says so (``strict=True``
+        raises instead). ``t`` is the measurement's timestamp (s): the interval to the previous
+        accepted one is the observer's step, clamped to [dt_min, dt_max] (flagged); a timestamp
+        that is not after the previous one raises InvalidParameterError."""
     def step_into(
         self,
         out: NDArray[np.float64],
-        y: _Vec,
+        y: _Vec | None,
         pos_ref: _Vec,
         vel_ref: _Vec | None = None,
         acc_ref: _Vec | None = None,
+        *,
+        t: float | None = None,
     ) -> None:
         """:meth:`step` writing tau (N, N, N m) into ``out`` (a contiguous, writeable float64
         array of shape (3,)) instead of allocating a new array: the cheapest call in a loop."""
@@ -247,9 +285,56 @@ class Controller:
     ) -> _F:
         """One :meth:`step` per row of (N, 3) arrays (measurements and reference, e.g. a logged
         run), in Rust with the GIL released; returns tau, shape (N, 3) (N, N, N m)."""
-    def reset(self, y0: _Vec | None = None, v0: _Vec | None = None) -> None:
-        """Observer at pose y0 (m, m, rad; default 0) with velocity v0 (default 0), filter at
-        rest, no previous force."""
+    def reset(self, y0: _Vec | None = None, v0: _Vec | None = None, *, full: bool = False) -> None:
+        """Bumpless reset: the position estimate jumps to y0 (m, m, rad; default 0), the velocity
+        estimate to v0 if given (m/s, m/s, rad/s), while the disturbance estimate, the filter
+        and the last force are kept, so the output does not jump. ``full=True`` returns to the
+        constructed state at y0 and v0 (default 0): filter at rest, no previous force."""
+    def set_applied_force(self, tau: _Vec) -> None:
+        """Tell the observer the force (N, N, N m) the actuators actually delivered over the
+        period the last step started (after saturation): anti-windup. Call it after
+        :meth:`step` and before the next one."""
+    def set_gains(self, gains: Gains) -> None:
+        """New gains while running: the observer state carries over and the disturbance
+        estimate does not jump (the filter restarts at the steady state of its output)."""
+    def set_policy(
+        self,
+        *,
+        strict: bool | None = None,
+        dt_min: float | None = None,
+        dt_max: float | None = None,
+        innovation_gate: float | None = None,
+    ) -> None:
+        """Change the fault policy (see docs/reliability.md); arguments left out are kept."""
+    def snapshot(self) -> _F:
+        """The full state (versioned float64 array) for :meth:`restore` or pickling."""
+    def restore(self, state: ArrayLike) -> None:
+        """Continue from a :meth:`snapshot`, bit-identically."""
+    @staticmethod
+    def from_state(state: ArrayLike) -> Controller:
+        """A controller from a :meth:`snapshot`."""
+    def __reduce__(self) -> tuple[object, tuple[list[float]]]: ...
+    @property
+    def status(self) -> int:
+        """Flags of the last step (0: normal); see :class:`mecanum_adrc.Status`."""
+    @property
+    def held_steps(self) -> int:
+        """Consecutive held steps (0 after an accepted measurement)."""
+    @property
+    def fault_count(self) -> int:
+        """Held steps since construction or the last full reset."""
+    @property
+    def strict(self) -> bool:
+        """Raise instead of holding on an invalid or gated measurement."""
+    @property
+    def dt_min(self) -> float:
+        """Smallest sample interval used (s), default dt / 2."""
+    @property
+    def dt_max(self) -> float:
+        """Largest sample interval used (s), default 2 dt."""
+    @property
+    def innovation_gate(self) -> float:
+        """Largest accepted |y - prediction| per axis (m, m, rad); inf: off (default)."""
     @property
     def robot(self) -> Robot: ...
     @property
@@ -364,7 +449,7 @@ class PaperPlant:
 
 def simulate(
     controller: Controller,
-    plant: PaperPlant,
+    plant: PaperPlant | WheeledPlant,
     pos: ArrayLike,
     vel: ArrayLike,
     acc: ArrayLike,
@@ -394,3 +479,453 @@ def monte_carlo_trials(
 ) -> dict[str, _F]:
     """Trials ``first .. first + trials`` of a seeded randomized run, in parallel with the GIL
     released; per-trial metrics. Use ``mecanum_adrc.montecarlo.monte_carlo``."""
+
+@final
+class Motor:
+    """Physical constants of one DC gear motor (SI units; "motor shaft" is before the gearbox).
+
+    Defaults: the documented class of a 12 V, 47:1, 25 mm gear motor (220 rpm and 0.3 A at no
+    load, 5 A and 1.5 N m at stall), derived as in ``Motor.from_datasheet()``
+    (docs/plant.md, section 2).
+
+    Parameters
+    ----------
+    resistance : float
+        Armature resistance R (ohm), default V / I_stall = 2.4.
+    torque_constant : float
+        Kt (N m/A), motor shaft, default 0.01012.
+    back_emf_constant : float
+        Ke (V s/rad), motor shaft, default 0.01042.
+    gear_ratio : float
+        G (motor turns per wheel turn), default 47.
+    efficiency : float
+        Gearbox efficiency eta in (0, 1], applied to the net motor torque in both power
+        directions; default 0.65.
+    coulomb_friction : float
+        tau_c (N m), motor shaft, default 1.52e-3 (half of the no-load loss Kt I_nl).
+    viscous_friction : float
+        b (N m s/rad), motor shaft, default 1.40e-6 (the other half, at the no-load speed).
+    rotor_inertia : float
+        J_r (kg m^2), motor shaft, default 3e-7; reflected to the wheel as eta G^2 J_r.
+    friction_smoothing : float
+        w_eps (rad/s, motor shaft) of the regularized Coulomb law tau_c tanh(w_m / w_eps);
+        default 1.
+    """
+
+    def __new__(
+        cls,
+        *,
+        resistance: float | None = None,
+        torque_constant: float | None = None,
+        back_emf_constant: float | None = None,
+        gear_ratio: float | None = None,
+        efficiency: float | None = None,
+        coulomb_friction: float | None = None,
+        viscous_friction: float | None = None,
+        rotor_inertia: float | None = None,
+        friction_smoothing: float | None = None,
+    ) -> Motor: ...
+    @staticmethod
+    def from_datasheet(
+        *,
+        voltage: float | None = None,
+        no_load_speed: float | None = None,
+        no_load_current: float | None = None,
+        stall_current: float | None = None,
+        stall_torque: float | None = None,
+        gear_ratio: float | None = None,
+        efficiency: float | None = None,
+        viscous_fraction: float | None = None,
+        rotor_inertia: float | None = None,
+        friction_smoothing: float | None = None,
+    ) -> Motor:
+        """Derive the constants from datasheet values (docs/plant.md, 2.1).
+
+        Parameters
+        ----------
+        voltage : float
+            Rated voltage (V), default 12.
+        no_load_speed : float
+            No-load speed at the gearbox output (rad/s), default 220 rpm = 23.04 rad/s.
+        no_load_current, stall_current : float
+            Currents (A), defaults 0.3 and 5.
+        stall_torque : float
+            Stall torque at the output (N m), default 1.5.
+        gear_ratio, efficiency : float
+            G (default 47) and eta (default 0.65).
+        viscous_fraction : float
+            Share of the no-load friction that is viscous, in [0, 1]; default 0.5.
+        rotor_inertia : float
+            J_r (kg m^2), default 3e-7.
+        friction_smoothing : float
+            w_eps (rad/s, motor shaft), default 1.
+
+        Returns
+        -------
+        Motor
+            R = V / I_stall, Ke = (V - R I_nl) / (G w_nl),
+            Kt = tau_stall / (eta G (I_stall - (1 - f_v) I_nl)), tau_c = (1 - f_v) Kt I_nl,
+            b = f_v Kt I_nl / (G w_nl).
+        """
+    @property
+    def resistance(self) -> float:
+        """R (ohm)."""
+    @property
+    def torque_constant(self) -> float:
+        """Kt (N m/A)."""
+    @property
+    def back_emf_constant(self) -> float:
+        """Ke (V s/rad)."""
+    @property
+    def gear_ratio(self) -> float:
+        """G."""
+    @property
+    def efficiency(self) -> float:
+        """eta."""
+    @property
+    def coulomb_friction(self) -> float:
+        """tau_c (N m), motor shaft."""
+    @property
+    def viscous_friction(self) -> float:
+        """b (N m s/rad), motor shaft."""
+    @property
+    def rotor_inertia(self) -> float:
+        """J_r (kg m^2), motor shaft."""
+    @property
+    def friction_smoothing(self) -> float:
+        """w_eps (rad/s), motor shaft."""
+    @property
+    def reflected_inertia(self) -> float:
+        """eta G^2 J_r (kg m^2): the rotor's inertia seen at the wheel."""
+    def no_load_wheel_rate(self, voltage: float) -> float:
+        """Steady no-load wheel rate (rad/s) at ``voltage`` (V):
+        (Kt V / R - tau_c) / (G (Kt Ke / R + b))."""
+    def stall_wheel_torque(self, voltage: float) -> float:
+        """Wheel torque at stall (N m) at ``voltage`` (V): eta G (Kt V / R - tau_c)."""
+    def wheel_torque(self, voltage: float, wheel_rate: float) -> tuple[float, float]:
+        """(wheel torque (N m), armature current (A)) at ``voltage`` (V) and ``wheel_rate``
+        (rad/s), rotor inertia excluded."""
+    def __eq__(self, value: object, /) -> bool: ...
+    def __reduce__(self) -> tuple[object, tuple[()], None]: ...
+
+@final
+class Contact:
+    """Wheel-ground contact of the Mecanum rollers (docs/plant.md, section 3).
+
+    Parameters
+    ----------
+    friction : float
+        Coulomb coefficient mu_c of the rollers on the ground, default 0.7. The normal load per
+        wheel is m g / 4.
+    slip_velocity : float
+        v_eps (m/s) of the regularized law F = -mu_c N tanh(v_s / v_eps), default 0.01.
+    roller_damping : float
+        c_r (N s/m): viscous resistance of the free rollers, default 0.25 (no-slip lateral
+        damping 8 c_r = 2 N s/m).
+    gravity : float
+        g (m/s^2), default 9.80665.
+    """
+
+    def __new__(
+        cls,
+        *,
+        friction: float | None = None,
+        slip_velocity: float | None = None,
+        roller_damping: float | None = None,
+        gravity: float | None = None,
+    ) -> Contact: ...
+    @property
+    def friction(self) -> float:
+        """mu_c (dimensionless)."""
+    @property
+    def slip_velocity(self) -> float:
+        """v_eps (m/s)."""
+    @property
+    def roller_damping(self) -> float:
+        """c_r (N s/m)."""
+    @property
+    def gravity(self) -> float:
+        """g (m/s^2)."""
+    def __eq__(self, value: object, /) -> bool: ...
+    def __reduce__(self) -> tuple[object, tuple[()], None]: ...
+
+@final
+class Sensors:
+    """Sensors of the wheeled plant (docs/plant.md, section 4); noise from the plant's seed.
+
+    Parameters
+    ----------
+    source : {"tracker", "odometry", "odometry_imu"}
+        Pose measurement: external tracker for x, y plus IMU yaw (default); dead reckoning from
+        the encoders alone; encoders for x, y rotated by the IMU yaw, IMU for theta (the paper's
+        sensors).
+    tracker_noise : float
+        Standard deviation of the tracker's x and y noise (m), default 5e-4.
+    imu_noise : float
+        Standard deviation of the IMU yaw noise (rad), default 5e-4.
+    imu_bias : float
+        Constant IMU yaw bias (rad), default 1e-3.
+    encoder_counts : int
+        Encoder counts per wheel revolution, default 2256 (48 per motor turn times 47).
+    speed_window : int
+        Periods over which the driver's speed estimate differences the counts, default 10.
+    delay : int
+        Delay of the pose measurement in whole control periods, default 0.
+    """
+
+    def __new__(
+        cls,
+        *,
+        source: str = "tracker",
+        tracker_noise: float | None = None,
+        imu_noise: float | None = None,
+        imu_bias: float | None = None,
+        encoder_counts: int | None = None,
+        speed_window: int | None = None,
+        delay: int | None = None,
+    ) -> Sensors: ...
+    @staticmethod
+    def ideal() -> Sensors:
+        """Noise-free tracker and IMU, no delay, 2^30 counts per turn, one-period window."""
+    @property
+    def source(self) -> str:
+        """ "tracker", "odometry" or "odometry_imu"."""
+    @property
+    def tracker_noise(self) -> float:
+        """sigma of x and y (m)."""
+    @property
+    def imu_noise(self) -> float:
+        """sigma of the yaw (rad)."""
+    @property
+    def imu_bias(self) -> float:
+        """Yaw bias (rad)."""
+    @property
+    def encoder_counts(self) -> int:
+        """Counts per wheel revolution."""
+    @property
+    def speed_window(self) -> int:
+        """Speed-estimate window (periods)."""
+    @property
+    def delay(self) -> int:
+        """Measurement delay (periods)."""
+    @property
+    def encoder_step(self) -> float:
+        """Angle quantization step 2 pi / encoder_counts (rad)."""
+    def __eq__(self, value: object, /) -> bool: ...
+    def __reduce__(self) -> tuple[object, tuple[()], None]: ...
+
+@final
+class Multipliers:
+    """Multipliers of the true plant's parameters for robustness runs (1 = nominal, each > 0).
+
+    The controller and the motor driver's inverse model keep the nominal values, so these are
+    the model errors the loop must absorb. ``efficiency`` times the motor's efficiency must stay
+    <= 1 (checked by ``WheeledPlant``).
+
+    Parameters
+    ----------
+    mass, yaw_inertia, wheel_inertia, rotor_inertia : float
+        m (also the normal loads), Ip, Iw and J_r.
+    contact_friction, roller_damping : float
+        mu_c and c_r.
+    resistance, torque_constant, back_emf_constant, motor_friction, efficiency : float
+        R, Kt, Ke, (tau_c, b) and eta.
+    """
+
+    def __new__(
+        cls,
+        *,
+        mass: float = 1.0,
+        yaw_inertia: float = 1.0,
+        wheel_inertia: float = 1.0,
+        rotor_inertia: float = 1.0,
+        contact_friction: float = 1.0,
+        roller_damping: float = 1.0,
+        resistance: float = 1.0,
+        torque_constant: float = 1.0,
+        back_emf_constant: float = 1.0,
+        motor_friction: float = 1.0,
+        efficiency: float = 1.0,
+    ) -> Multipliers: ...
+    @property
+    def mass(self) -> float: ...
+    @property
+    def yaw_inertia(self) -> float: ...
+    @property
+    def wheel_inertia(self) -> float: ...
+    @property
+    def rotor_inertia(self) -> float: ...
+    @property
+    def contact_friction(self) -> float: ...
+    @property
+    def roller_damping(self) -> float: ...
+    @property
+    def resistance(self) -> float: ...
+    @property
+    def torque_constant(self) -> float: ...
+    @property
+    def back_emf_constant(self) -> float: ...
+    @property
+    def motor_friction(self) -> float: ...
+    @property
+    def efficiency(self) -> float: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __reduce__(self) -> tuple[object, tuple[()], None]: ...
+
+@final
+class WheeledPlant:
+    """A wheel-level Mecanum plant (docs/plant.md): rigid body with the world/body rotation,
+    four wheel spin states, DC gear motors behind a battery-limited driver, friction-limited
+    45-degree roller contact, encoders, tracker or odometry, IMU, measurement delay.
+
+    Each period the driver turns the world-frame force tau into wheel torques (minimum-norm
+    allocation at the measured heading), then into voltages with the inverse motor model
+    V = R i + Ke G w_hat, i = (tau_w / (eta G) + friction(G w_hat)) / Kt, at the encoder speed
+    estimate w_hat, clipped to +-battery_voltage; RK4 integrates ``substeps`` sub-steps.
+
+    Parameters
+    ----------
+    robot : Robot, optional
+        Nominal robot (default: the paper's): geometry, m, Ip, Iw; its M and mu define
+        ``lumped_disturbance``.
+    dt : float
+        Control period (s), default 1e-3.
+    motor : Motor, optional
+        Nominal motor of each wheel (default ``Motor()``).
+    contact : Contact, optional
+        Default ``Contact()``.
+    sensors : Sensors, optional
+        Default ``Sensors()``.
+    multipliers : Multipliers, optional
+        True-plant parameter multipliers, default all 1.
+    battery_voltage : float
+        V_b (V), default 12.
+    friction_compensation : bool
+        The driver adds the nominal motor friction to the current demand (default True).
+    substeps : int
+        RK4 sub-steps per period, default 10; rejected when too few for the stiffness of the
+        contact and friction laws.
+    seed : int
+        Seed of the sensor noise (0 <= seed < 2^64), default 0; ``reset`` restarts the stream.
+
+    Raises
+    ------
+    InvalidParameterError
+        A parameter out of its domain; the message names it.
+    """
+
+    def __new__(
+        cls,
+        robot: Robot | None = None,
+        *,
+        dt: float = 0.001,
+        motor: Motor | None = None,
+        contact: Contact | None = None,
+        sensors: Sensors | None = None,
+        multipliers: Multipliers | None = None,
+        battery_voltage: float | None = None,
+        friction_compensation: bool = True,
+        substeps: int | None = None,
+        seed: int | None = None,
+    ) -> WheeledPlant: ...
+    def reset(self, q0: _Vec | None = None, v0: _Vec | None = None) -> None:
+        """Pose q0 (m, m, rad), world velocity v0 (m/s, m/s, rad/s) with the wheels rolling
+        without slip; time, encoders, odometry, delay line and noise back to their start."""
+    def advance(self, tau: _Vec) -> _F:
+        """One period with the generalized force tau (N, N, N m, world) demanded; returns the
+        force the driver reports as applied (N, N, N m): tau itself unless a motor saturates."""
+    def advance_voltages(self, voltages: _Vec) -> None:
+        """One period with four armature voltages (V) held, clipped to the battery voltage."""
+    def measure(self) -> _F:
+        """Pose measurement (m, m, rad) of the current period (delayed, noisy)."""
+    def lumped_disturbance(self, tau: _Vec) -> _F:
+        """Gamma = M qdd + mu qd - tau_applied (N, N, N m) now under tau, with the robot's
+        nominal M and mu and the true world acceleration."""
+    @property
+    def pose(self) -> _F:
+        """True pose (m, m, rad)."""
+    @property
+    def velocity(self) -> _F:
+        """True world velocity (m/s, m/s, rad/s)."""
+    @property
+    def time(self) -> float:
+        """Time (s): periods advanced since reset times dt."""
+    @property
+    def dt(self) -> float:
+        """Control period (s)."""
+    @property
+    def robot(self) -> Robot: ...
+    @property
+    def motor(self) -> Motor:
+        """Nominal motor (the driver's model)."""
+    @property
+    def true_motor(self) -> Motor:
+        """The plant's motor: nominal times the multipliers."""
+    @property
+    def contact(self) -> Contact: ...
+    @property
+    def sensors(self) -> Sensors: ...
+    @property
+    def multipliers(self) -> Multipliers: ...
+    @property
+    def battery_voltage(self) -> float:
+        """V_b (V)."""
+    @property
+    def friction_compensation(self) -> bool: ...
+    @property
+    def substeps(self) -> int: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def wheel_angle(self) -> _F:
+        """True wheel angles (rad), shape (4,), order front_left, front_right, rear_left,
+        rear_right."""
+    @property
+    def wheel_rate(self) -> _F:
+        """True wheel rates (rad/s), shape (4,)."""
+    @property
+    def encoder_angle(self) -> _F:
+        """Quantized wheel angles counts * 2 pi / encoder_counts (rad), shape (4,)."""
+    @property
+    def encoder_counts(self) -> NDArray[np.int64]:
+        """Encoder counts floor(angle / step), shape (4,)."""
+    @property
+    def wheel_speed_estimate(self) -> _F:
+        """The driver's wheel speed estimate (rad/s), shape (4,)."""
+    @property
+    def odometry(self) -> _F:
+        """Dead-reckoned pose from the encoders (m, m, rad), whatever the pose source."""
+    @property
+    def slip(self) -> _F:
+        """Current slip speed along each roller axis ((J nu)_i - r phi'_i) / sqrt 2 (m/s)."""
+    @property
+    def wheel_voltage(self) -> _F:
+        """Armature voltages of the last period (V), shape (4,)."""
+    @property
+    def wheel_current(self) -> _F:
+        """Armature currents, mean over the last period (A), shape (4,)."""
+    @property
+    def wheel_slip(self) -> _F:
+        """Slip speeds, mean over the last period (m/s), shape (4,)."""
+    @property
+    def top_speed(self) -> float:
+        """Steady speed along x with all motors at the battery voltage (m/s)."""
+    @property
+    def slip_acceleration(self) -> float:
+        """Largest acceleration along x or y without slip, mu_c g / sqrt 2 (m/s^2)."""
+    @property
+    def traction_limit(self) -> float:
+        """mu_c N per wheel (N)."""
+    @property
+    def equivalent_inertia(self) -> _F:
+        """No-slip equivalent M of eq. 9 (kg, kg, kg m^2): m + 4 I / r^2, Ip + 4 d^2 I / r^2
+        with I = Iw + eta G^2 J_r + the speed-estimate lag term (docs/plant.md, 5)."""
+    @property
+    def equivalent_friction(self) -> _F:
+        """No-slip equivalent viscous friction, body frame (N s/m, N s/m, N m s/rad)."""
+    @property
+    def effective_wheel_inertia(self) -> float:
+        """Iw + eta G^2 J_r (kg m^2)."""
+    @property
+    def lag_inertia(self) -> float:
+        """Apparent extra wheel inertia of the speed-estimate lag (kg m^2)."""

@@ -48,6 +48,8 @@ impl Biquad {
 /// Three independent Butterworth filters (x, y, theta) in transposed direct form II.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Butterworth3 {
+    cutoff: Vector3<f64>,
+    dt: f64,
     b0: Vector3<f64>,
     b1: Vector3<f64>,
     b2: Vector3<f64>,
@@ -70,6 +72,8 @@ impl Butterworth3 {
         ];
         let pick = |f: fn(&Biquad) -> f64| Vector3::new(f(&q[0]), f(&q[1]), f(&q[2]));
         Ok(Self {
+            cutoff: cutoff.into(),
+            dt,
             b0: pick(|c| c.b0),
             b1: pick(|c| c.b1),
             b2: pick(|c| c.b2),
@@ -87,6 +91,44 @@ impl Butterworth3 {
         self.z1 = self.b1.component_mul(u) - self.a1.component_mul(&y) + self.z2;
         self.z2 = self.b2.component_mul(u) - self.a2.component_mul(&y);
         y
+    }
+
+    /// One sample after an interval of `dt` seconds instead of the nominal period: the
+    /// coefficients are those of `dt` (recomputed unless `dt` is the nominal period), the state
+    /// carries over. Falls back to the nominal coefficients when `dt` puts a cut-off at or above
+    /// Nyquist (callers keep `dt` in a validated range).
+    #[inline]
+    pub fn step_dt(&mut self, u: &Vector3<f64>, dt: f64) -> Vector3<f64> {
+        if dt == self.dt {
+            return self.step(u);
+        }
+        let mut other = match Self::new(self.cutoff.into(), dt) {
+            Ok(f) => f,
+            Err(_) => *self,
+        };
+        other.z1 = self.z1;
+        other.z2 = self.z2;
+        let y = other.step(u);
+        self.z1 = other.z1;
+        self.z2 = other.z2;
+        y
+    }
+
+    /// Sets the state to the steady state of a constant input `y`, so that the output is `y`
+    /// and stays `y` while the input does (bumpless start at a known output).
+    pub fn settle_at(&mut self, y: &Vector3<f64>) {
+        self.z1 = (Vector3::repeat(1.0) - self.b0).component_mul(y);
+        self.z2 = (self.b2 - self.a2).component_mul(y);
+    }
+
+    /// Cut-offs (rad/s).
+    pub fn cutoff(&self) -> Vector3<f64> {
+        self.cutoff
+    }
+
+    /// Nominal sample period (s).
+    pub fn dt(&self) -> f64 {
+        self.dt
     }
 
     /// Puts the filter at rest (zero state).

@@ -4,7 +4,8 @@
 use nalgebra::Vector3;
 
 use crate::butterworth::Butterworth3;
-use crate::error::{each3, finite, non_negative, positive, Result};
+use crate::error::{each3, finite, non_negative, positive, AdrcError, Result};
+use crate::faults::{self, status, FaultPolicy};
 use crate::model::Robot;
 use crate::observer::{Observer, ObserverGains, ObserverKind};
 
@@ -113,17 +114,25 @@ impl Default for ControllerOptions {
 /// The full ADRC loop for the three axes. `step` never allocates and cannot fail.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Controller {
-    robot: Robot,
-    gains: Gains,
-    options: ControllerOptions,
+    pub(crate) robot: Robot,
+    pub(crate) gains: Gains,
+    pub(crate) options: ControllerOptions,
+    pub(crate) policy: FaultPolicy,
     m: Vector3<f64>,
     mu: Vector3<f64>,
     m_c3: Vector3<f64>,
-    observer: Observer,
-    filter: Butterworth3,
-    tau_prev: Vector3<f64>,
-    gamma_hat: Vector3<f64>,
-    filter_output: Vector3<f64>,
+    pub(crate) observer: Observer,
+    pub(crate) filter: Butterworth3,
+    pub(crate) tau_prev: Vector3<f64>,
+    pub(crate) gamma_hat: Vector3<f64>,
+    pub(crate) filter_output: Vector3<f64>,
+    /// Time of the last accepted timestamped measurement (s); NaN: none since the reset.
+    pub(crate) t_last: f64,
+    /// Time accumulated over held steps without timestamps (s).
+    pub(crate) pending: f64,
+    pub(crate) status: u32,
+    pub(crate) held: u32,
+    pub(crate) fault_count: u64,
 }
 
 impl Controller {
@@ -133,18 +142,27 @@ impl Controller {
     /// `dt` not finite and positive, or a cut-off at or above the Nyquist frequency `pi / dt`.
     pub fn new(robot: Robot, gains: Gains, options: ControllerOptions) -> Result<Self> {
         let dt = positive("dt", options.dt)?;
+        let policy = FaultPolicy::for_period(dt);
+        let filter = Butterworth3::new(gains.cutoff.into(), dt)?;
+        policy.validate(dt, gains.cutoff.max())?;
         Ok(Self {
             robot,
             gains,
             options,
+            policy,
             m: robot.inertia(),
             mu: robot.friction(),
             m_c3: robot.inertia().component_mul(&gains.observer.c3),
             observer: Observer::new(&robot, gains.observer, dt, options.observer)?,
-            filter: Butterworth3::new(gains.cutoff.into(), dt)?,
+            filter,
             tau_prev: Vector3::zeros(),
             gamma_hat: Vector3::zeros(),
             filter_output: Vector3::zeros(),
+            t_last: f64::NAN,
+            pending: 0.0,
+            status: 0,
+            held: 0,
+            fault_count: 0,
         })
     }
 
@@ -156,6 +174,157 @@ impl Controller {
         self.tau_prev = Vector3::zeros();
         self.gamma_hat = Vector3::zeros();
         self.filter_output = Vector3::zeros();
+        self.t_last = f64::NAN;
+        self.pending = 0.0;
+        self.status = 0;
+        self.held = 0;
+        self.fault_count = 0;
+    }
+
+    /// Bumpless reset: the position estimate jumps to `y0` (and the velocity estimate to `v0`
+    /// when given), while the disturbance estimate, the filter and the last force are kept, so
+    /// the output does not jump. Starts a new time base for timestamps.
+    pub fn rebase(&mut self, y0: &Vector3<f64>, v0: Option<&Vector3<f64>>) {
+        let [_, x2, _, s] = self.observer.state();
+        let v = v0.copied().unwrap_or(x2);
+        self.observer.set_state([*y0, v, Vector3::zeros(), s]);
+        self.t_last = f64::NAN;
+        self.pending = 0.0;
+        self.held = 0;
+        self.status = 0;
+    }
+
+    /// Changes the gains while running, without a jump in the disturbance estimate: observer
+    /// state kept, filter restarted at the steady state of its current output (rescaled when
+    /// C3 changes, so that `M C3 LPF` is unchanged). The feedback terms change at once.
+    ///
+    /// # Errors
+    /// A cut-off at or above Nyquist at this period or at the policy's `dt_max`; the
+    /// controller is left unchanged.
+    pub fn set_gains(&mut self, gains: Gains) -> Result<()> {
+        let dt = self.options.dt;
+        let mut observer = Observer::new(&self.robot, gains.observer, dt, self.options.observer)?;
+        let mut filter = Butterworth3::new(gains.cutoff.into(), dt)?;
+        self.policy.validate(dt, gains.cutoff.max())?;
+        observer.set_state(self.observer.state());
+        let m_c3 = self.m.component_mul(&gains.observer.c3);
+        let z = Vector3::from_fn(|i, _| {
+            if m_c3[i] > 0.0 {
+                self.gamma_hat[i] / m_c3[i]
+            } else {
+                0.0
+            }
+        });
+        filter.settle_at(&z);
+        self.gains = gains;
+        self.observer = observer;
+        self.filter = filter;
+        self.m_c3 = m_c3;
+        self.filter_output = z;
+        self.gamma_hat = m_c3.component_mul(&z);
+        Ok(())
+    }
+
+    /// Replaces the fault policy.
+    ///
+    /// # Errors
+    /// As [`FaultPolicy::validate`]; the controller is left unchanged.
+    pub fn set_policy(&mut self, policy: FaultPolicy) -> Result<()> {
+        policy.validate(self.options.dt, self.gains.cutoff.max())?;
+        self.policy = policy;
+        Ok(())
+    }
+
+    /// One control period under the fault policy (see `docs/reliability.md`): the measurement
+    /// `y` (m, m, rad) may be invalid (non-finite) or gated, then the last output is held and
+    /// [`Self::status`] says so; `t` (s) is the measurement's timestamp, whose interval to the
+    /// previous accepted one sets the observer and filter step (clamped to `[dt_min, dt_max]`).
+    ///
+    /// # Errors
+    /// Non-finite reference; a timestamp that is not finite or not after the previous one; in
+    /// strict mode, an invalid or gated measurement. The state is left untouched.
+    pub fn step_at(
+        &mut self,
+        y: &Vector3<f64>,
+        pos_ref: &Vector3<f64>,
+        vel_ref: &Vector3<f64>,
+        acc_ref: &Vector3<f64>,
+        t: Option<f64>,
+    ) -> Result<Vector3<f64>> {
+        for (name, v) in [
+            ("pos_ref", pos_ref),
+            ("vel_ref", vel_ref),
+            ("acc_ref", acc_ref),
+        ] {
+            for x in v.iter() {
+                finite(name, *x)?;
+            }
+        }
+        let raw_dt = match t {
+            Some(t) if !self.t_last.is_nan() => faults::interval(t, self.t_last)?,
+            Some(t) => finite("t", t).map(|_| self.options.dt)?,
+            None => self.pending + self.options.dt,
+        };
+        let recovering = if self.held > 0 { status::RECOVERING } else { 0 };
+        let bad = y.iter().copied().find(|x| !x.is_finite());
+        let pred = self.observer.x1() + raw_dt * self.observer.x2();
+        let jump = (y - pred).amax();
+        let gated = bad.is_none() && jump > self.policy.innovation_gate;
+        if bad.is_some() || gated {
+            if self.policy.strict {
+                return Err(match bad {
+                    Some(value) => AdrcError::NonFinite { name: "y", value },
+                    None => AdrcError::OutOfRange {
+                        name: "y",
+                        expected: format!(
+                            "within the innovation gate {} of the prediction",
+                            self.policy.innovation_gate
+                        ),
+                        value: jump,
+                    },
+                });
+            }
+            if t.is_none() {
+                self.pending = raw_dt;
+            }
+            self.held = self.held.saturating_add(1);
+            self.fault_count += 1;
+            let flag = if gated {
+                status::INNOVATION_GATED
+            } else {
+                status::MEASUREMENT_INVALID
+            };
+            self.status = flag;
+            return Ok(self.tau_prev);
+        }
+        let dt = raw_dt.clamp(self.policy.dt_min, self.policy.dt_max);
+        let clamped = if dt != raw_dt { status::DT_CLAMPED } else { 0 };
+        if let Some(t) = t {
+            self.t_last = t;
+        }
+        self.pending = 0.0;
+        self.held = 0;
+        self.status = clamped | recovering;
+        let s = self.observer.update_dt(y, &self.tau_prev, dt);
+        let z = self.filter.step_dt(&s, dt);
+        Ok(self.law(y, pos_ref, vel_ref, acc_ref, z))
+    }
+
+    /// Status flags of the last [`Self::step_at`] (see [`crate::faults::status`]).
+    pub fn status(&self) -> u32 {
+        self.status
+    }
+    /// Consecutive held steps so far (0 after an accepted measurement).
+    pub fn held_steps(&self) -> u32 {
+        self.held
+    }
+    /// Held steps since construction or the last full reset.
+    pub fn fault_count(&self) -> u64 {
+        self.fault_count
+    }
+    /// The fault policy in use.
+    pub fn policy(&self) -> &FaultPolicy {
+        &self.policy
     }
 
     /// One control period: measured pose `y` (m, m, rad), reference position, velocity and
@@ -170,6 +339,19 @@ impl Controller {
     ) -> Vector3<f64> {
         let s = self.observer.update(y, &self.tau_prev);
         let z = self.filter.step(&s);
+        self.law(y, pos_ref, vel_ref, acc_ref, z)
+    }
+
+    /// The control law (eq. 17, corrected) on the filter output `z` of this step.
+    #[inline]
+    fn law(
+        &mut self,
+        y: &Vector3<f64>,
+        pos_ref: &Vector3<f64>,
+        vel_ref: &Vector3<f64>,
+        acc_ref: &Vector3<f64>,
+        z: Vector3<f64>,
+    ) -> Vector3<f64> {
         self.filter_output = z;
         self.gamma_hat = self.m_c3.component_mul(&z);
         let x2 = self.observer.x2();
@@ -208,17 +390,26 @@ impl Controller {
         Ok(self.step(y, pos_ref, vel_ref, acc_ref))
     }
 
-    /// Steps once per row of flat row-major `N x 3` slices (equal lengths, a multiple of 3);
+    /// [`Self::step_at`] (without timestamps) once per row of flat row-major `N x 3` slices;
     /// returns the forces, `N x 3` row-major. Rows beyond the shortest slice are ignored.
-    pub fn step_batch(&mut self, y: &[f64], pos: &[f64], vel: &[f64], acc: &[f64]) -> Vec<f64> {
+    ///
+    /// # Errors
+    /// As [`Self::step_at`]; the rows before the failing one have been applied.
+    pub fn step_batch(
+        &mut self,
+        y: &[f64],
+        pos: &[f64],
+        vel: &[f64],
+        acc: &[f64],
+    ) -> Result<Vec<f64>> {
         let n = y.len().min(pos.len()).min(vel.len()).min(acc.len()) / 3;
         let row = |a: &[f64], k: usize| Vector3::new(a[3 * k], a[3 * k + 1], a[3 * k + 2]);
         let mut out = Vec::with_capacity(3 * n);
         for k in 0..n {
-            let tau = self.step(&row(y, k), &row(pos, k), &row(vel, k), &row(acc, k));
+            let tau = self.step_at(&row(y, k), &row(pos, k), &row(vel, k), &row(acc, k), None)?;
             out.extend_from_slice(tau.as_slice());
         }
-        out
+        Ok(out)
     }
 
     /// Tells the observer which force was actually applied over the period that the last `step`

@@ -87,20 +87,41 @@ impl ObserverGains {
     }
 }
 
-/// The extended state observer for all three axes.
+/// The per-period constants of the implicit form (section 4.1) for one sample interval:
+/// `g = 1 + a dt`, `A`, `h = C3 dt² / g`, and the reciprocals the step multiplies by.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Observer {
-    kind: ObserverKind,
+struct Interval {
     dt: f64,
-    gains: ObserverGains,
-    mu: Vector3<f64>,
-    b: Vector3<f64>,
-    // Implicit-form constants (section 4.1): g = 1 + a dt, A, h = C3 dt² / g, and the
-    // reciprocals the step multiplies by (no division in the per-step path).
     inv_g: Vector3<f64>,
     inv_big_a: Vector3<f64>,
     h: Vector3<f64>,
     inv_h: Vector3<f64>,
+}
+
+impl Interval {
+    fn new(a: &Vector3<f64>, gains: &ObserverGains, dt: f64) -> Self {
+        let g = a.map(|ai| 1.0 + ai * dt);
+        let big_a = Vector3::from_fn(|i, _| 1.0 + gains.c1[i] * dt + gains.c2[i] * dt * dt / g[i]);
+        let h = Vector3::from_fn(|i, _| gains.c3[i] * dt * dt / g[i]);
+        Self {
+            dt,
+            inv_g: g.map(|x| 1.0 / x),
+            inv_big_a: big_a.map(|x| 1.0 / x),
+            h,
+            inv_h: h.map(|x| if x > 0.0 { 1.0 / x } else { 0.0 }),
+        }
+    }
+}
+
+/// The extended state observer for all three axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Observer {
+    kind: ObserverKind,
+    gains: ObserverGains,
+    mu: Vector3<f64>,
+    a: Vector3<f64>,
+    b: Vector3<f64>,
+    nominal: Interval,
     x1: Vector3<f64>,
     x2: Vector3<f64>,
     e_prev: Vector3<f64>,
@@ -116,20 +137,14 @@ impl Observer {
         positive("dt", dt)?;
         let m = robot.inertia();
         let mu = robot.friction();
-        let b = m.map(|x| 1.0 / x);
-        let g = Vector3::from_fn(|i, _| 1.0 + mu[i] / m[i] * dt);
-        let big_a = Vector3::from_fn(|i, _| 1.0 + gains.c1[i] * dt + gains.c2[i] * dt * dt / g[i]);
-        let h = Vector3::from_fn(|i, _| gains.c3[i] * dt * dt / g[i]);
+        let a = mu.component_div(&m);
         Ok(Self {
             kind,
-            dt,
             gains,
             mu,
-            b,
-            inv_g: g.map(|x| 1.0 / x),
-            inv_big_a: big_a.map(|x| 1.0 / x),
-            h,
-            inv_h: h.map(|x| if x > 0.0 { 1.0 / x } else { 0.0 }),
+            a,
+            b: m.map(|x| 1.0 / x),
+            nominal: Interval::new(&a, &gains, dt),
             x1: Vector3::zeros(),
             x2: Vector3::zeros(),
             e_prev: Vector3::zeros(),
@@ -145,11 +160,50 @@ impl Observer {
         self.s_prev = Vector3::zeros();
     }
 
-    /// Advances the estimate by one period to the time of measurement `y`, `tau_prev` (N, N, N m)
-    /// being the force applied over that period. Returns the sign term `s_k` (the filter input).
+    /// The full state `(x1, x2, e_prev, s_prev)`.
+    pub fn state(&self) -> [Vector3<f64>; 4] {
+        [self.x1, self.x2, self.e_prev, self.s_prev]
+    }
+
+    /// Restores a state taken with [`Self::state`].
+    pub fn set_state(&mut self, state: [Vector3<f64>; 4]) {
+        [self.x1, self.x2, self.e_prev, self.s_prev] = state;
+    }
+
+    /// Advances the estimate by one nominal period to the time of measurement `y`, `tau_prev`
+    /// (N, N, N m) being the force applied over that period. Returns the sign term `s_k` (the
+    /// filter input).
     #[inline]
     pub fn update(&mut self, y: &Vector3<f64>, tau_prev: &Vector3<f64>) -> Vector3<f64> {
-        let dt = self.dt;
+        let iv = self.nominal;
+        self.update_with(y, tau_prev, &iv)
+    }
+
+    /// [`Self::update`] over an interval of `dt` seconds instead of the nominal period (for
+    /// jittering timestamps and held measurements). `dt` must be finite and positive.
+    #[inline]
+    pub fn update_dt(
+        &mut self,
+        y: &Vector3<f64>,
+        tau_prev: &Vector3<f64>,
+        dt: f64,
+    ) -> Vector3<f64> {
+        let iv = if dt == self.nominal.dt {
+            self.nominal
+        } else {
+            Interval::new(&self.a, &self.gains, dt)
+        };
+        self.update_with(y, tau_prev, &iv)
+    }
+
+    #[inline]
+    fn update_with(
+        &mut self,
+        y: &Vector3<f64>,
+        tau_prev: &Vector3<f64>,
+        iv: &Interval,
+    ) -> Vector3<f64> {
+        let dt = iv.dt;
         let ObserverGains { c1, c2, c3 } = self.gains;
         let mut s = Vector3::zeros();
         match self.kind {
@@ -166,30 +220,33 @@ impl Observer {
                     self.x2[i] = x2;
                     self.e_prev[i] = e;
                 }
-                self.s_prev = s;
             }
             ObserverKind::Implicit => {
                 for i in 0..3 {
-                    let (inv_g, h) = (self.inv_g[i], self.h[i]);
+                    let (inv_g, h) = (iv.inv_g[i], iv.h[i]);
                     let bt = self.b[i] * tau_prev[i];
                     let w = y[i] - self.x1[i] - dt * (self.x2[i] + dt * bt) * inv_g;
                     let e = if h > 0.0 && w.abs() <= h {
-                        s[i] = w * self.inv_h[i];
+                        s[i] = w * iv.inv_h[i];
                         0.0
                     } else {
                         s[i] = sign(w);
-                        (w - h * s[i]) * self.inv_big_a[i]
+                        (w - h * s[i]) * iv.inv_big_a[i]
                     };
                     self.x2[i] = (self.x2[i] + dt * (bt + c2[i] * e + c3[i] * s[i])) * inv_g;
                     self.x1[i] = y[i] - e;
                     self.e_prev[i] = e;
                 }
-                self.s_prev = s;
             }
         }
+        self.s_prev = s;
         s
     }
 
+    /// Nominal period (s).
+    pub fn dt(&self) -> f64 {
+        self.nominal.dt
+    }
     /// Discretization in use.
     pub fn kind(&self) -> ObserverKind {
         self.kind

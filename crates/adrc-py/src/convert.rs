@@ -15,15 +15,61 @@ fn type_name(obj: &Bound<'_, PyAny>) -> String {
         .unwrap_or_else(|_| "?".into())
 }
 
-/// A finite float from a Python number (bool and str rejected).
-pub fn scalar(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<f64> {
+/// A float from a Python number (bool and str rejected); may be NaN or infinite.
+pub fn real(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<f64> {
     if obj.is_instance_of::<pyo3::types::PyBool>() || obj.is_instance_of::<PyString>() {
         return Err(type_error(name, "a real number", type_name(obj)));
     }
-    let x: f64 = obj
-        .extract()
-        .map_err(|_| type_error(name, "a real number", type_name(obj)))?;
-    core(adrc_core::error::finite(name, x))
+    obj.extract()
+        .map_err(|_| type_error(name, "a real number", type_name(obj)))
+}
+
+/// A finite float from a Python number (bool and str rejected).
+pub fn scalar(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<f64> {
+    core(adrc_core::error::finite(name, real(obj, name)?))
+}
+
+/// A `str` argument.
+pub fn str_arg(obj: &Bound<'_, PyAny>, name: &'static str, expected: &str) -> PyResult<String> {
+    obj.cast::<PyString>()
+        .map(|s| s.to_string())
+        .map_err(|_| type_error(name, expected, type_name(obj)))
+}
+
+/// A `bool` argument (numbers are not accepted, to catch swapped arguments).
+pub fn bool_arg(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<bool> {
+    obj.cast::<pyo3::types::PyBool>()
+        .map(|b| b.is_true())
+        .map_err(|_| type_error(name, "True or False", type_name(obj)))
+}
+
+/// A whole-number argument (bool and float rejected).
+#[allow(dead_code)] // used by the plant bindings
+pub fn int_arg(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<i64> {
+    if obj.is_instance_of::<pyo3::types::PyBool>() || !obj.is_instance_of::<PyInt>() {
+        return Err(type_error(name, "an integer", type_name(obj)));
+    }
+    obj.extract::<i64>().map_err(|_| {
+        crate::errors::InvalidParameterError::new_err(format!("{name} is out of range"))
+    })
+}
+
+/// An instance of a class of this module, copied out (`None` or absent gives `None`).
+pub fn class_arg<T>(
+    obj: Option<&Bound<'_, PyAny>>,
+    name: &'static str,
+    expected: &str,
+) -> PyResult<Option<T>>
+where
+    T: pyo3::PyClass + Clone,
+{
+    match obj {
+        Some(o) if !o.is_none() => o
+            .cast::<T>()
+            .map(|b| Some(b.borrow().clone()))
+            .map_err(|_| type_error(name, expected, type_name(o))),
+        _ => Ok(None),
+    }
 }
 
 /// A finite float; `None` gives `default`.
@@ -40,6 +86,15 @@ pub fn scalar_or(
 
 /// `N` finite floats from a 1-D numpy array or a sequence of numbers.
 pub fn vec_n<const N: usize>(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<[f64; N]> {
+    let out = vec_n_any::<N>(obj, name)?;
+    for x in out {
+        core(adrc_core::error::finite(name, x))?;
+    }
+    Ok(out)
+}
+
+/// `N` floats (NaN and infinities allowed) from a 1-D numpy array or a sequence of numbers.
+pub fn vec_n_any<const N: usize>(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<[f64; N]> {
     let mut out = [0.0; N];
     if let Ok(arr) = obj.cast::<PyArray1<f64>>() {
         // Fast path: a float64 vector, read element by element (any stride) without taking a
@@ -89,11 +144,8 @@ pub fn vec_n<const N: usize>(obj: &Bound<'_, PyAny>, name: &'static str) -> PyRe
             return Err(shape(name, &format!("length {N}"), format!("length {len}")));
         }
         for (i, o) in out.iter_mut().enumerate() {
-            *o = scalar(&obj.get_item(i)?, name)?;
+            *o = real(&obj.get_item(i)?, name)?;
         }
-    }
-    for x in out {
-        core(adrc_core::error::finite(name, x))?;
     }
     Ok(out)
 }
@@ -123,6 +175,15 @@ pub fn per_axis(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<[f64; 3]
 
 /// An `(N, 3)` float64 array, row-major, validated (numpy converts lists and other dtypes).
 pub fn rows3(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<f64>> {
+    let data = rows3_any(py, obj, name)?;
+    for &x in &data {
+        core(adrc_core::error::finite(name, x))?;
+    }
+    Ok(data)
+}
+
+/// [`rows3`] without the finiteness check (measurements, which the fault policy handles).
+pub fn rows3_any(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<f64>> {
     let np = py.import("numpy")?;
     let arr = np
         .call_method1("ascontiguousarray", (obj, "float64"))

@@ -5,7 +5,7 @@ use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::{array, per_axis, vec_n};
+use crate::convert::{array, per_axis, scalar, vec_n};
 use crate::errors::core;
 
 /// Three second-order Butterworth low-pass filters (pre-warped Tustin), one per axis.
@@ -18,9 +18,12 @@ pub struct PyButterworth {
 #[pymethods]
 impl PyButterworth {
     #[new]
-    fn new(cutoff: &Bound<'_, PyAny>, dt: f64) -> PyResult<Self> {
+    fn new(cutoff: &Bound<'_, PyAny>, dt: &Bound<'_, PyAny>) -> PyResult<Self> {
         Ok(Self {
-            inner: core(Butterworth3::new(per_axis(cutoff, "cutoff")?, dt))?,
+            inner: core(Butterworth3::new(
+                per_axis(cutoff, "cutoff")?,
+                scalar(dt, "dt")?,
+            ))?,
         })
     }
 

@@ -10,10 +10,21 @@ mod filter;
 mod montecarlo;
 mod plant;
 mod types;
+mod wheeled;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add(
+        "STATUS_MEASUREMENT_INVALID",
+        adrc_core::status::MEASUREMENT_INVALID,
+    )?;
+    m.add(
+        "STATUS_INNOVATION_GATED",
+        adrc_core::status::INNOVATION_GATED,
+    )?;
+    m.add("STATUS_DT_CLAMPED", adrc_core::status::DT_CLAMPED)?;
+    m.add("STATUS_RECOVERING", adrc_core::status::RECOVERING)?;
     m.add_class::<types::PyRobot>()?;
     m.add_class::<types::PyGains>()?;
     m.add_class::<types::PyKinematics>()?;
@@ -21,6 +32,11 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<control::PyController>()?;
     m.add_class::<plant::PyDisturbance>()?;
     m.add_class::<plant::PyPaperPlant>()?;
+    m.add_class::<wheeled::PyMotor>()?;
+    m.add_class::<wheeled::PyContact>()?;
+    m.add_class::<wheeled::PySensors>()?;
+    m.add_class::<wheeled::PyMultipliers>()?;
+    m.add_class::<wheeled::PyWheeledPlant>()?;
     m.add_function(wrap_pyfunction!(plant::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(montecarlo::monte_carlo_trials, m)?)?;
     Ok(())

@@ -80,9 +80,8 @@ pub fn monte_carlo_trials<'py>(
     let rows = core(result)?;
     let out = PyDict::new(py);
     let n = rows.len();
-    let per_axis_field = |f: fn(&adrc_core::TrialMetrics) -> [f64; 3]| {
-        rows.iter().flat_map(f).collect::<Vec<f64>>()
-    };
+    let per_axis_field =
+        |f: fn(&adrc_core::TrialMetrics) -> [f64; 3]| rows.iter().flat_map(f).collect::<Vec<f64>>();
     for (name, data) in [
         ("overshoot_pct", per_axis_field(|r| r.overshoot_pct)),
         ("rmse", per_axis_field(|r| r.rmse)),

@@ -5,7 +5,7 @@ use nalgebra::{Vector3, Vector4};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::{array, per_axis, scalar_or, vec3_or, vec_n};
+use crate::convert::{array, class_arg, per_axis, scalar, scalar_or, vec3_or, vec_n};
 use crate::errors::core;
 
 /// Physical parameters of a four-wheel Mecanum robot (defaults: the paper's robot).
@@ -271,11 +271,12 @@ fn mat<'py, const R: usize, const C: usize>(
 impl PyKinematics {
     #[new]
     #[pyo3(signature = (robot=None))]
-    fn new(robot: Option<PyRef<'_, PyRobot>>) -> Self {
-        let r = robot.map(|r| r.inner).unwrap_or_else(Robot::paper);
-        Self {
+    fn new(robot: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let r =
+            class_arg::<PyRobot>(robot, "robot", "a Robot")?.map_or_else(Robot::paper, |r| r.inner);
+        Ok(Self {
             inner: Kinematics::new(&r),
-        }
+        })
     }
 
     #[classattr]
@@ -313,30 +314,30 @@ impl PyKinematics {
         Ok(array(py, self.inner.body_twist(&w).as_slice()))
     }
 
-    #[pyo3(signature = (tau, theta=0.0))]
+    #[pyo3(signature = (tau, theta=None))]
     fn wheel_torques<'py>(
         &self,
         py: Python<'py>,
         tau: &Bound<'py, PyAny>,
-        theta: f64,
+        theta: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let t = Vector3::from(vec_n::<3>(tau, "tau")?);
-        core(adrc_core::error::finite("theta", theta))?;
+        let theta = scalar_or(theta, "theta", 0.0)?;
         Ok(array(
             py,
             self.inner.wheel_torques_world(&t, theta).as_slice(),
         ))
     }
 
-    #[pyo3(signature = (wheel_torques, theta=0.0))]
+    #[pyo3(signature = (wheel_torques, theta=None))]
     fn generalized_force<'py>(
         &self,
         py: Python<'py>,
         wheel_torques: &Bound<'py, PyAny>,
-        theta: f64,
+        theta: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let w = Vector4::from(vec_n::<4>(wheel_torques, "wheel_torques")?);
-        core(adrc_core::error::finite("theta", theta))?;
+        let theta = scalar_or(theta, "theta", 0.0)?;
         let f = adrc_core::body_to_world(&self.inner.body_force(&w), theta);
         Ok(array(py, f.as_slice()))
     }
@@ -345,10 +346,10 @@ impl PyKinematics {
     fn world_to_body<'py>(
         py: Python<'py>,
         v: &Bound<'py, PyAny>,
-        theta: f64,
+        theta: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let v = Vector3::from(vec_n::<3>(v, "v")?);
-        core(adrc_core::error::finite("theta", theta))?;
+        let theta = scalar(theta, "theta")?;
         Ok(array(py, adrc_core::world_to_body(&v, theta).as_slice()))
     }
 
@@ -356,16 +357,19 @@ impl PyKinematics {
     fn body_to_world<'py>(
         py: Python<'py>,
         v: &Bound<'py, PyAny>,
-        theta: f64,
+        theta: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let v = Vector3::from(vec_n::<3>(v, "v")?);
-        core(adrc_core::error::finite("theta", theta))?;
+        let theta = scalar(theta, "theta")?;
         Ok(array(py, adrc_core::body_to_world(&v, theta).as_slice()))
     }
 
     #[staticmethod]
-    fn rotation<'py>(py: Python<'py>, theta: f64) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        core(adrc_core::error::finite("theta", theta))?;
+    fn rotation<'py>(
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let theta = scalar(theta, "theta")?;
         mat(py, &adrc_core::rotation(theta))
     }
 }

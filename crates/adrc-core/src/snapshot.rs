@@ -1,0 +1,226 @@
+//! The complete state of a [`Controller`] as a flat `f64` array: snapshot, restore, pickling.
+//!
+//! Every `f64` of the state is stored exactly, so a restored controller continues bit-identically.
+
+use nalgebra::Vector3;
+
+use crate::controller::{Controller, ControllerOptions, Gains};
+use crate::error::{AdrcError, Result};
+use crate::faults::FaultPolicy;
+use crate::model::Robot;
+use crate::observer::{ObserverGains, ObserverKind};
+
+/// Version of the layout; bumped whenever it changes.
+pub const SNAPSHOT_VERSION: f64 = 1.0;
+/// Number of values in a snapshot.
+pub const SNAPSHOT_LEN: usize = 1 + 9 + 18 + 3 + 4 + 12 + 6 + 9 + 5;
+
+fn push(out: &mut Vec<f64>, v: &Vector3<f64>) {
+    out.extend_from_slice(v.as_slice());
+}
+
+struct Reader<'a> {
+    data: &'a [f64],
+    at: usize,
+}
+
+impl Reader<'_> {
+    fn one(&mut self) -> f64 {
+        let x = self.data[self.at];
+        self.at += 1;
+        x
+    }
+    fn three(&mut self) -> [f64; 3] {
+        [self.one(), self.one(), self.one()]
+    }
+    fn v3(&mut self) -> Vector3<f64> {
+        self.three().into()
+    }
+}
+
+fn flag(name: &'static str, x: f64) -> Result<bool> {
+    match x {
+        0.0 => Ok(false),
+        1.0 => Ok(true),
+        _ => Err(AdrcError::OutOfRange {
+            name,
+            expected: "0 or 1".into(),
+            value: x,
+        }),
+    }
+}
+
+impl Controller {
+    /// The full state: parameters, options, policy, observer, filter and bookkeeping.
+    pub fn to_flat(&self) -> Vec<f64> {
+        let mut out = Vec::with_capacity(SNAPSHOT_LEN);
+        let r = &self.robot;
+        out.push(SNAPSHOT_VERSION);
+        out.extend_from_slice(&[
+            r.mass(),
+            r.wheel_radius(),
+            r.d1(),
+            r.d2(),
+            r.platform_inertia(),
+            r.wheel_inertia(),
+        ]);
+        push(&mut out, &r.friction());
+        let g = &self.gains;
+        for v in [
+            &g.observer.c1,
+            &g.observer.c2,
+            &g.observer.c3,
+            &g.cutoff,
+            &g.k1,
+            &g.k2,
+        ] {
+            push(&mut out, v);
+        }
+        let kind = match self.options.observer {
+            ObserverKind::Explicit => 0.0,
+            ObserverKind::Implicit => 1.0,
+        };
+        out.extend_from_slice(&[
+            self.options.dt,
+            kind,
+            f64::from(u8::from(self.options.rejection)),
+        ]);
+        let p = &self.policy;
+        out.extend_from_slice(&[
+            f64::from(u8::from(p.strict)),
+            p.dt_min,
+            p.dt_max,
+            p.innovation_gate,
+        ]);
+        for v in self.observer.state() {
+            push(&mut out, &v);
+        }
+        let (z1, z2) = self.filter.state();
+        push(&mut out, &z1);
+        push(&mut out, &z2);
+        push(&mut out, &self.tau_prev);
+        push(&mut out, &self.gamma_hat);
+        push(&mut out, &self.filter_output);
+        out.extend_from_slice(&[
+            self.t_last,
+            self.pending,
+            f64::from(self.status),
+            f64::from(self.held),
+            self.fault_count as f64,
+        ]);
+        out
+    }
+
+    /// A controller from [`Self::to_flat`]'s output, validated like a new one.
+    ///
+    /// # Errors
+    /// Wrong length or version, or any invalid parameter.
+    pub fn from_flat(data: &[f64]) -> Result<Self> {
+        if data.len() != SNAPSHOT_LEN {
+            return Err(AdrcError::Shape {
+                name: "state",
+                expected: format!("{SNAPSHOT_LEN} values"),
+                got: format!("{} values", data.len()),
+            });
+        }
+        if data[0] != SNAPSHOT_VERSION {
+            return Err(AdrcError::OutOfRange {
+                name: "state version",
+                expected: format!("{SNAPSHOT_VERSION}"),
+                value: data[0],
+            });
+        }
+        let mut rd = Reader { data, at: 1 };
+        let (m, r, d1, d2, ip, iw) = (rd.one(), rd.one(), rd.one(), rd.one(), rd.one(), rd.one());
+        let robot = Robot::new(m, r, d1, d2, ip, iw, rd.three())?;
+        let (c1, c2, c3) = (rd.three(), rd.three(), rd.three());
+        let (cutoff, k1, k2) = (rd.three(), rd.three(), rd.three());
+        let gains = Gains::new(c1, c2, c3, cutoff, k1, k2)?;
+        debug_assert_eq!(gains.observer, ObserverGains::new(c1, c2, c3)?);
+        let dt = rd.one();
+        let observer = if flag("observer", rd.one())? {
+            ObserverKind::Implicit
+        } else {
+            ObserverKind::Explicit
+        };
+        let rejection = flag("rejection", rd.one())?;
+        let mut c = Controller::new(
+            robot,
+            gains,
+            ControllerOptions {
+                dt,
+                observer,
+                rejection,
+            },
+        )?;
+        let policy = FaultPolicy {
+            strict: flag("strict", rd.one())?,
+            dt_min: rd.one(),
+            dt_max: rd.one(),
+            innovation_gate: rd.one(),
+        };
+        c.set_policy(policy)?;
+        let obs = [rd.v3(), rd.v3(), rd.v3(), rd.v3()];
+        let (z1, z2) = (rd.v3(), rd.v3());
+        let (tau_prev, gamma_hat, filter_output) = (rd.v3(), rd.v3(), rd.v3());
+        let (t_last, pending, status, held, faults) =
+            (rd.one(), rd.one(), rd.one(), rd.one(), rd.one());
+        let state_ok = obs
+            .iter()
+            .chain([&z1, &z2, &tau_prev, &gamma_hat, &filter_output])
+            .all(|v| v.iter().all(|x| x.is_finite()))
+            && !t_last.is_infinite()
+            && pending.is_finite()
+            && pending >= 0.0;
+        let counts_ok = [status, held, faults]
+            .iter()
+            .all(|x| x.is_finite() && *x >= 0.0 && x.fract() == 0.0 && *x < 2f64.powi(53));
+        if !state_ok || !counts_ok || status > f64::from(u32::MAX) || held > f64::from(u32::MAX) {
+            return Err(AdrcError::OutOfRange {
+                name: "state",
+                expected: "finite state values and non-negative whole counters".into(),
+                value: f64::NAN,
+            });
+        }
+        c.observer.set_state(obs);
+        c.filter.set_state(z1, z2);
+        c.tau_prev = tau_prev;
+        c.gamma_hat = gamma_hat;
+        c.filter_output = filter_output;
+        c.t_last = t_last;
+        c.pending = pending;
+        c.status = status as u32;
+        c.held = held as u32;
+        c.fault_count = faults as u64;
+        Ok(c)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trip_continues_bit_identically() {
+        let mut a =
+            Controller::new(Robot::paper(), Gains::paper(), ControllerOptions::default()).unwrap();
+        let z = Vector3::zeros();
+        for k in 0..500 {
+            let y = Vector3::new(1e-4 * k as f64, -2e-4 * k as f64, 1e-5);
+            a.step(&y, &Vector3::new(0.1, -0.1, 0.0), &z, &z);
+        }
+        let flat = a.to_flat();
+        assert_eq!(flat.len(), SNAPSHOT_LEN);
+        let mut b = Controller::from_flat(&flat).unwrap();
+        let bits = |c: &Controller| c.to_flat().iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&a), bits(&b)); // t_last is NaN: compare bit patterns
+        for _ in 0..100 {
+            let y = Vector3::new(0.05, -0.05, 0.0);
+            assert_eq!(a.step(&y, &z, &z, &z), b.step(&y, &z, &z, &z));
+        }
+        assert!(Controller::from_flat(&flat[1..]).is_err());
+        let mut bad = flat.clone();
+        bad[1] = -1.0;
+        assert!(Controller::from_flat(&bad).is_err());
+    }
+}

@@ -1,0 +1,30 @@
+"""Status flags of ``Controller.step`` (see docs/reliability.md).
+
+The values come from the Rust core, so the two cannot drift apart.
+"""
+
+from __future__ import annotations
+
+import enum
+
+from . import _core
+
+__all__ = ["Status"]
+
+
+class Status(enum.IntFlag):
+    """Flags of the last :meth:`Controller.step`; ``Status(ctrl.status)`` decodes them.
+
+    - ``MEASUREMENT_INVALID``: the measurement was None, NaN or infinite; the last output was
+      held and the observer and filter were left untouched.
+    - ``INNOVATION_GATED``: the measurement was further from the prediction than the
+      innovation gate; held like an invalid one.
+    - ``DT_CLAMPED``: the sample interval was outside [dt_min, dt_max] and was clamped.
+    - ``RECOVERING``: the step follows at least one held step.
+    """
+
+    OK = 0
+    MEASUREMENT_INVALID = _core.STATUS_MEASUREMENT_INVALID
+    INNOVATION_GATED = _core.STATUS_INNOVATION_GATED
+    DT_CLAMPED = _core.STATUS_DT_CLAMPED
+    RECOVERING = _core.STATUS_RECOVERING
