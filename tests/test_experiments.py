@@ -18,9 +18,15 @@ from mecanum_adrc.experiments import (
 )
 
 
+def paper_config():
+    cfg = default_config()
+    return dataclasses.replace(cfg, experiment=dataclasses.replace(cfg.experiment, plant="paper"))
+
+
 @pytest.fixture(scope="module")
 def result():
-    return run_comparison()
+    """The comparison on the paper's ideal plant (eq. 9)."""
+    return run_comparison(paper_config())
 
 
 def test_every_profile_ran_on_the_same_window(result):
@@ -95,7 +101,7 @@ def test_a_disturbance_and_model_error_are_rejected():
     """5 N on y with 20 % mass error: the implicit loop still ends on the goal."""
     from mecanum_adrc import Disturbance
 
-    cfg = default_config()
+    cfg = paper_config()
     cfg = dataclasses.replace(
         cfg, experiment=dataclasses.replace(cfg.experiment, profiles=("cubic",))
     )
@@ -106,3 +112,44 @@ def test_a_disturbance_and_model_error_are_rejected():
     )
     run = res.runs["cubic"].result
     np.testing.assert_allclose(run.pose[-1], cfg.experiment.goal, atol=1e-6)
+
+
+@pytest.fixture(scope="module")
+def wheeled():
+    """The default comparison: the wheeled plant with encoders and IMU, plus shaped runs."""
+    cfg = default_config()
+    assert cfg.experiment.plant == "wheeled" and cfg.experiment.sensors == "odometry_imu"
+    exp = dataclasses.replace(cfg.experiment, shaping_rate=100.0, shaping_jerk=5000.0)
+    return run_comparison(dataclasses.replace(cfg, experiment=exp))
+
+
+def test_wheeled_step_saturates_the_battery_and_slips(wheeled):
+    """A 0.5 m step asks for 62.5 N; four 1.5 N m stall-torque motors behind a 12 V battery
+    cannot give it: the voltage sits at the limit and the wheels slip."""
+    step = wheeled.runs["step"]
+    assert step.extra["peak_voltage"] == pytest.approx(12.0, rel=1e-12)
+    assert np.max(np.abs(step.result.applied - step.result.tau)) > 1.0  # saturated
+    smooth = wheeled.runs["cubic"]
+    assert smooth.extra["peak_voltage"] < 12.0
+    assert step.extra["peak_wheel_slip"] > 10 * smooth.extra["peak_wheel_slip"]
+    assert step.extra["peak_current"] > 2 * smooth.extra["peak_current"]
+
+
+def test_shaped_runs_respect_the_limits(wheeled):
+    dt = wheeled.config.controller.dt
+    for kind in ("step", "cubic", "quintic"):
+        tau = wheeled.runs[f"{kind}_shaped"].result.tau
+        rate = np.diff(tau, axis=0) / dt
+        assert np.max(np.abs(rate)) <= 100.0 * (1 + 1e-9)
+        assert np.max(np.abs(np.diff(rate, axis=0) / dt)) <= 5000.0 * (1 + 1e-6)
+    # Shaping the step's force lowers its peak current and power.
+    plain, shaped = wheeled.runs["step"].extra, wheeled.runs["step_shaped"].extra
+    assert shaped["peak_current"] < plain["peak_current"]
+    assert shaped["peak_power"] < plain["peak_power"]
+
+
+def test_wheeled_json_is_strict(wheeled):
+    data = json.loads(wheeled.dumps())
+    assert data["config"]["experiment"]["plant"] == "wheeled"
+    assert "step_shaped" in data["profiles"]
+    assert set(data["profiles"]["step"]["extra"]) >= {"peak_current", "peak_power"}

@@ -16,7 +16,12 @@ from mecanum_adrc.montecarlo import Randomization, monte_carlo
 
 SMALL = dataclasses.replace(
     default_config(),
-    experiment=dataclasses.replace(default_config().experiment, duration=1.0, settle=0.5),
+    experiment=dataclasses.replace(
+        default_config().experiment, duration=1.0, settle=0.5, plant="paper"
+    ),
+)
+WHEELED = dataclasses.replace(
+    SMALL, experiment=dataclasses.replace(SMALL.experiment, plant="wheeled")
 )
 
 
@@ -125,3 +130,12 @@ def test_cli(tmp_path):
     assert doc["schema"] == "mecanum-adrc/montecarlo/1"
     assert set(doc["summary"]) == {"step", "cubic"}
     assert (tmp_path / "montecarlo.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_wheeled_plant_trials_are_deterministic_and_vary():
+    a = monte_carlo(WHEELED, trials=8, seed=3, threads=1)
+    b = monte_carlo(WHEELED, trials=8, seed=3, threads=2, chunk=3)
+    for key in a.metrics:
+        np.testing.assert_array_equal(a.metrics[key], b.metrics[key])
+    assert np.all(a.metrics["peak_voltage"] > 0)  # wheel signals are recorded
+    assert np.ptp(a.metrics["rmse"][:, 0]) > 0  # trials differ

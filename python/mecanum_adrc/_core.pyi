@@ -227,6 +227,8 @@ class Controller:
         and 2 dt; outside it the interval is clamped and flagged.
     innovation_gate : float
         Largest accepted |y - prediction| per axis (m, m, rad); default inf (off).
+    shaping_rate, shaping_jerk : float or sequence of 3, optional
+        Rate (N/s) and jerk (N/s^2) limits on tau (see :meth:`set_shaping`); default off.
 
     Not thread-safe: one controller belongs to one loop. Calls from several threads are
     serialized by the GIL (``step_batch`` releases it; a call on the same controller during it
@@ -245,7 +247,19 @@ class Controller:
         dt_min: float | None = None,
         dt_max: float | None = None,
         innovation_gate: float | None = None,
+        shaping_rate: _PerAxis | None = None,
+        shaping_jerk: _PerAxis | None = None,
     ) -> Controller: ...
+    def set_shaping(self, rate: _PerAxis | None = None, jerk: _PerAxis | None = None) -> None:
+        """Actuator-signal shaping (the paper's future work 3): rate (N/s; N m/s on theta) and
+        jerk (N/s^2; N m/s^2) limits on tau, per axis; None or inf turns a limit off. The
+        shaped force is what :meth:`step` returns and what the observer takes as applied."""
+    @property
+    def shaping_rate(self) -> _F:
+        """Rate limits on tau (N/s, N/s, N m/s); inf: off."""
+    @property
+    def shaping_jerk(self) -> _F:
+        """Jerk limits on tau (N/s^2, N/s^2, N m/s^2); inf: off."""
     def step(
         self,
         y: _Vec | None,
@@ -459,7 +473,7 @@ def simulate(
 
 def monte_carlo_trials(
     controller: Controller,
-    plant: PaperPlant,
+    plant: PaperPlant | WheeledPlant,
     pos: ArrayLike,
     vel: ArrayLike,
     acc: ArrayLike,
@@ -474,6 +488,7 @@ def monte_carlo_trials(
     mass: float = 0.0,
     inertia: float = 0.0,
     friction: float = 0.0,
+    motor: float = 0.0,
     disturbance: _PerAxis | None = None,
     noise: _PerAxis | None = None,
 ) -> dict[str, _F]:

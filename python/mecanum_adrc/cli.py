@@ -18,7 +18,15 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from . import __version__
-from .config import PLANTS, PROFILE_ORDER, Config, default_config, dump_config, load_config
+from .config import (
+    PLANTS,
+    PROFILE_ORDER,
+    SENSORS,
+    Config,
+    default_config,
+    dump_config,
+    load_config,
+)
 from .exceptions import MecanumAdrcError
 
 __all__ = ["main", "format_tables"]
@@ -41,6 +49,14 @@ def _parser() -> argparse.ArgumentParser:
     )
     c.add_argument("--config", type=Path, help="TOML file with robot, gains and options")
     c.add_argument("--plant", choices=PLANTS, help="plant model (default from the config)")
+    c.add_argument("--sensors", choices=SENSORS, help="sensor set of the wheeled plant")
+    c.add_argument(
+        "--shaping",
+        type=float,
+        nargs=2,
+        metavar=("RATE", "JERK"),
+        help="also run every profile with tau rate (N/s) and jerk (N/s^2) limits",
+    )
     c.add_argument("--start", type=float, nargs=3, metavar=("X", "Y", "THETA"), help="m, m, rad")
     c.add_argument("--goal", type=float, nargs=3, metavar=("X", "Y", "THETA"), help="m, m, rad")
     c.add_argument("--duration", type=float, help="duration T of the timed profiles (s)")
@@ -64,6 +80,9 @@ def _parser() -> argparse.ArgumentParser:
         "noise) per profile in parallel, print statistics, optionally write a plot and JSON.",
     )
     m.add_argument("--config", type=Path, help="TOML file with robot, gains and options")
+    m.add_argument("--plant", choices=PLANTS, help="plant model (default from the config)")
+    m.add_argument("--sensors", choices=SENSORS, help="sensor set of the wheeled plant")
+    m.add_argument("--motor", type=float, default=0.1, help="relative R, Kt, Ke half-width")
     m.add_argument("--trials", type=int, default=1000, help="trials per profile (default 1000)")
     m.add_argument("--seed", type=int, default=0, help="seed of the run (default 0)")
     m.add_argument("--threads", type=int, help="worker threads (default: one per core)")
@@ -108,8 +127,10 @@ def _parser() -> argparse.ArgumentParser:
 
 def _apply_overrides(cfg: Config, args: argparse.Namespace) -> Config:
     exp_kw = {}
-    for name in ("plant", "duration", "settle", "profiles"):
-        value = getattr(args, name)
+    if getattr(args, "shaping", None) is not None:
+        exp_kw["shaping_rate"], exp_kw["shaping_jerk"] = args.shaping
+    for name in ("plant", "sensors", "duration", "settle", "profiles"):
+        value = getattr(args, name, None)
         if value is not None:
             exp_kw[name] = value
     for name in ("start", "goal"):
@@ -246,14 +267,18 @@ def _compare(args: argparse.Namespace) -> int:
 def _montecarlo(args: argparse.Namespace) -> int:
     import json
 
+    from .experiments import _finite_or_null
     from .montecarlo import Randomization, run_monte_carlo
 
     t0 = time.perf_counter()
     cfg = load_config(args.config) if args.config else default_config()
+    exp_kw = {k: getattr(args, k) for k in ("plant", "sensors") if getattr(args, k) is not None}
+    cfg = dataclasses.replace(cfg, experiment=dataclasses.replace(cfg.experiment, **exp_kw))
     rnd = Randomization(
         mass=args.mass,
         inertia=args.inertia,
         friction=args.friction,
+        motor=args.motor,
         disturbance=tuple(args.disturbance),
         noise=tuple(args.noise),
     )
@@ -295,7 +320,7 @@ def _montecarlo(args: argparse.Namespace) -> int:
             "trials": args.trials,
             "seed": args.seed,
             "randomization": dataclasses.asdict(rnd),
-            "config": cfg.to_dict(),
+            "config": _finite_or_null(cfg.to_dict()),
             "summary": summaries,
         }
         args.json.write_text(json.dumps(doc, indent=2) + "\n")

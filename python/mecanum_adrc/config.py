@@ -12,8 +12,10 @@ Schema (units in brackets)::
     [gains]       c1 [1/s], c2 [1/s^2], c3 [m/s^2], cutoff [rad/s], k1 [1/s^2], k2 [1/s]
                   (each a number or a list of 3)
     [controller]  dt [s], observer = "implicit" | "explicit", rejection = true | false
-    [experiment]  start, goal [m, m, rad], duration [s], settle [s], plant = "paper" | "wheeled",
-                  profiles = [...], accel_fraction (trapezoid) [-]
+    [experiment]  start, goal [m, m, rad], duration [s], settle [s], plant = "wheeled" | "paper",
+                  sensors = "odometry_imu" | "tracker" | "odometry" | "ideal" (wheeled plant),
+                  profiles = [...], accel_fraction (trapezoid) [-],
+                  shaping_rate [N/s], shaping_jerk [N/s^2] (inf: no shaped runs)
 """
 
 from __future__ import annotations
@@ -40,6 +42,7 @@ __all__ = [
     "ExperimentConfig",
     "PLANTS",
     "PROFILE_ORDER",
+    "SENSORS",
     "default_config",
     "dump_config",
     "load_config",
@@ -48,7 +51,9 @@ __all__ = [
 #: Profiles of the paper's comparison first, then the extra rows.
 PROFILE_ORDER: tuple[str, ...] = ("step", "trapezoid", "cubic", "quintic", "jerk_limited")
 #: Plant models the experiment can run on.
-PLANTS: tuple[str, ...] = ("paper", "wheeled")
+PLANTS: tuple[str, ...] = ("wheeled", "paper")
+#: Sensor sets of the wheeled plant ("ideal": the exact pose).
+SENSORS: tuple[str, ...] = ("odometry_imu", "tracker", "odometry", "ideal")
 
 _ROBOT_KEYS = ("mass", "wheel_radius", "d1", "d2", "platform_inertia", "wheel_inertia", "friction")
 _GAIN_KEYS = ("c1", "c2", "c3", "cutoff", "k1", "k2")
@@ -79,20 +84,37 @@ class ExperimentConfig:
     settle : float
         Time simulated after the end of the move (s).
     plant : str
-        "paper" (eq. 9) or "wheeled" (motors, slip, sensors).
+        "wheeled" (DC motors, battery limit, slip, sensors; docs/plant.md; the default) or
+        "paper" (the ideal plant of eq. 9).
+    sensors : str
+        Sensor set of the wheeled plant: "odometry_imu" (wheel encoders and an IMU, the
+        paper's prototype; default), "tracker" (external x, y tracker and IMU), "odometry", or
+        "ideal" (the exact pose).
     profiles : tuple of str
         Which profiles to run, in order.
     accel_fraction : float
         Fraction of T the trapezoid spends accelerating (0 < f <= 1/2).
+    shaping_rate, shaping_jerk : float
+        Actuator-signal shaping (the paper's future work 3): when either is finite, every
+        profile also runs with these rate (N/s) and jerk (N/s^2) limits on tau, as the rows
+        ``<profile>_shaped``. Default inf (no shaped runs).
     """
 
     start: tuple[float, float, float] = (0.0, 0.0, 0.0)
     goal: tuple[float, float, float] = (-0.5, 0.5, 0.0)
     duration: float = 4.0
     settle: float = 3.0
-    plant: str = "paper"
+    plant: str = "wheeled"
+    sensors: str = "odometry_imu"
     profiles: tuple[str, ...] = PROFILE_ORDER
     accel_fraction: float = 1.0 / 3.0
+    shaping_rate: float = math.inf
+    shaping_jerk: float = math.inf
+
+    @property
+    def shaped(self) -> bool:
+        """Whether the shaped runs are on."""
+        return math.isfinite(self.shaping_rate) or math.isfinite(self.shaping_jerk)
 
 
 @dataclass(frozen=True)
@@ -174,14 +196,18 @@ def _experiment(sec: dict[str, Any]) -> ExperimentConfig:
     for key in ("start", "goal"):
         if key in sec:
             kw[key] = _tuple3(sec[key], f"experiment.{key}")
-    for key in ("duration", "settle", "accel_fraction"):
+    for key in ("duration", "settle", "accel_fraction", "shaping_rate", "shaping_jerk"):
         if key in sec:
             v = sec[key]
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise InvalidParameterError(f"experiment.{key} must be a finite number, got {v!r}")
+            shaping = key.startswith("shaping")
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or math.isnan(v):
+                raise InvalidParameterError(f"experiment.{key} must be a number, got {v!r}")
+            if not shaping and not math.isfinite(v):
+                raise InvalidParameterError(f"experiment.{key} must be finite, got {v!r}")
             kw[key] = float(v)
-    if "plant" in sec:
-        kw["plant"] = sec["plant"]
+    for key in ("plant", "sensors"):
+        if key in sec:
+            kw[key] = sec[key]
     if "profiles" in sec:
         kw["profiles"] = tuple(sec["profiles"])
     exp = dataclasses.replace(base, **kw)
@@ -193,6 +219,12 @@ def validate_experiment(exp: ExperimentConfig) -> None:
     """Raise :class:`InvalidParameterError` for an experiment that cannot run."""
     if exp.plant not in PLANTS:
         raise InvalidParameterError(f"plant must be one of {list(PLANTS)}, got {exp.plant!r}")
+    if exp.sensors not in SENSORS:
+        raise InvalidParameterError(f"sensors must be one of {list(SENSORS)}, got {exp.sensors!r}")
+    for key in ("shaping_rate", "shaping_jerk"):
+        v = getattr(exp, key)
+        if not v > 0:
+            raise InvalidParameterError(f"{key} must be > 0 (inf: off), got {v}")
     bad = [p for p in exp.profiles if p not in PROFILE_ORDER]
     if bad or not exp.profiles:
         raise InvalidParameterError(

@@ -59,6 +59,7 @@ LABELS = {
     "quintic": "quintic",
     "jerk_limited": "jerk-limited",
 }
+LABELS.update({f"{k}_shaped": f"{v} +shaping" for k, v in list(LABELS.items())})
 
 
 def make_profile(kind: str, exp: ExperimentConfig) -> profiles.Profile:
@@ -91,17 +92,18 @@ def make_profile(kind: str, exp: ExperimentConfig) -> profiles.Profile:
 
 
 def make_plant(kind: str, config: Config, **options: Any) -> Any:
-    """The plant ``kind`` ("paper" or "wheeled") for the configuration's robot and period."""
+    """The plant ``kind`` ("wheeled" or "paper") for the configuration's robot and period;
+    the wheeled plant gets the experiment's sensor set unless ``sensors=`` is given."""
     dt = config.controller.dt
     if kind == "paper":
         return _core.PaperPlant(config.robot, dt=dt, **options)
     if kind == "wheeled":
-        cls = getattr(_core, "WheeledPlant", None)
-        if cls is None:
-            from .exceptions import InvalidParameterError
-
-            raise InvalidParameterError("plant 'wheeled' is not available in this build")
-        return cls(config.robot, dt=dt, **options)
+        if "sensors" not in options:
+            src = config.experiment.sensors
+            options["sensors"] = (
+                _core.Sensors.ideal() if src == "ideal" else _core.Sensors(source=src)
+            )
+        return _core.WheeledPlant(config.robot, dt=dt, **options)
     raise ValueError(f"unknown plant {kind!r}")
 
 
@@ -131,14 +133,14 @@ class ComparisonResult:
         return out
 
     def to_json(self) -> dict[str, Any]:
-        """The numbers in the documented schema (docs/experiment.md); NaN becomes null."""
+        """The numbers in the documented schema (docs/experiment.md); NaN and inf become null."""
 
         def clean(x: float) -> float | None:
             return None if not math.isfinite(x) else x
 
         out: dict[str, Any] = {
             "schema": JSON_SCHEMA,
-            "config": self.config.to_dict(),
+            "config": _finite_or_null(self.config.to_dict()),
             "units": {k: dict(zip(AXES, u, strict=True)) for k, u in metrics.SUMMARY_UNITS.items()},
             "profiles": {},
             "paper": PAPER_TABLES,
@@ -158,6 +160,17 @@ class ComparisonResult:
     def dumps(self) -> str:
         """:meth:`to_json` as a JSON string."""
         return json.dumps(self.to_json(), indent=2, allow_nan=False)
+
+
+def _finite_or_null(value: Any) -> Any:
+    """The same nested data with every non-finite float replaced by None (strict JSON)."""
+    if isinstance(value, dict):
+        return {k: _finite_or_null(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_finite_or_null(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
 
 
 def _wheel_extra(res: SimulationResult) -> dict[str, float]:
@@ -199,26 +212,33 @@ def run_comparison(config: Config | None = None, **plant_options: Any) -> Compar
     exp = cfg.experiment
     validate_experiment(exp)
     dt = cfg.controller.dt
-    controller = cfg.make_controller()
+    controllers = {"": cfg.make_controller()}
+    if exp.shaped:
+        shaped = cfg.make_controller()
+        shaped.set_shaping(exp.shaping_rate, exp.shaping_jerk)
+        controllers["_shaped"] = shaped
     plant = make_plant(exp.plant, cfg, **plant_options)
     scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
     runs: dict[str, ProfileRun] = {}
     t_end = exp.duration + exp.settle
-    for kind in exp.profiles:
-        prof = make_profile(kind, exp)
-        ref = profiles.grid(prof, dt, t_end=max(t_end, prof.duration + exp.settle))
-        res = simulate(
-            controller, plant, ref.position, ref.velocity, ref.acceleration, q0=exp.start
-        )
-        summ = metrics.summary(
-            res.time,
-            res.pose,
-            res.pos_ref,
-            exp.start,
-            exp.goal,
-            tau=res.tau,
-            qdot=res.velocity,
-            scale=scale,
-        )
-        runs[kind] = ProfileRun(kind, prof.duration, res, summ, _wheel_extra(res))
+    for suffix, controller in controllers.items():
+        for kind in exp.profiles:
+            prof = make_profile(kind, exp)
+            ref = profiles.grid(prof, dt, t_end=max(t_end, prof.duration + exp.settle))
+            res = simulate(
+                controller, plant, ref.position, ref.velocity, ref.acceleration, q0=exp.start
+            )
+            summ = metrics.summary(
+                res.time,
+                res.pose,
+                res.pos_ref,
+                exp.start,
+                exp.goal,
+                tau=res.tau,
+                qdot=res.velocity,
+                scale=scale,
+            )
+            runs[kind + suffix] = ProfileRun(
+                kind + suffix, prof.duration, res, summ, _wheel_extra(res)
+            )
     return ComparisonResult(cfg, runs)

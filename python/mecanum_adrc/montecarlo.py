@@ -4,7 +4,9 @@ The paper's own future work asks for "multiple experimental trials and computing
 metrics to evaluate repeatability and robustness". Each trial draws, from its own seeded generator,
 the true plant's mass and yaw inertia (relative error), friction (relative error per axis), a
 constant external disturbance (uniform per axis) and the measurement-noise stream, then runs the
-closed loop on the Rust side (rayon threads, GIL released) and keeps only its metrics. Trial ``i``
+closed loop on the Rust side (rayon threads, GIL released) and keeps only its metrics. On the
+wheeled plant the motor constants vary too, the sensors draw their own seeded noise, and there is
+no external disturbance input. Trial ``i``
 depends on ``(seed, i)`` alone, so the results are bit-identical whatever the thread count or the
 chunking used for the progress bar.
 """
@@ -53,10 +55,13 @@ class Randomization:
     ----------
     mass, inertia, friction : float
         Relative half-widths in [0, 1): the true mass is ``m (1 + u)`` with ``u ~ U(-mass,
-        mass)``, likewise the yaw inertia and each friction coefficient. Defaults 20 %, 20 %, 50 %.
+        mass)``, likewise the yaw inertia and each friction coefficient (on the wheeled plant:
+        the contact and the motor friction). Defaults 20 %, 20 %, 50 %.
+    motor : float
+        Relative half-width of the motor constants R, Kt, Ke (wheeled plant); default 10 %.
     disturbance : tuple of 3 floats
-        Constant external disturbance drawn in ``[-d, d]`` per axis (N, N, N m); default
-        (5, 5, 0.2), inside the observer's C3 bound (12.5 N, 12.5 N, 0.48 N m).
+        Constant external disturbance drawn in ``[-d, d]`` per axis (N, N, N m), paper's plant
+        only; default (5, 5, 0.2), inside the observer's C3 bound (12.5 N, 12.5 N, 0.48 N m).
     noise : tuple of 3 floats
         Standard deviation of Gaussian measurement noise (m, m, rad); default (1e-5, 1e-5, 1e-4).
     """
@@ -64,6 +69,7 @@ class Randomization:
     mass: float = 0.2
     inertia: float = 0.2
     friction: float = 0.5
+    motor: float = 0.1
     disturbance: tuple[float, float, float] = (5.0, 5.0, 0.2)
     noise: tuple[float, float, float] = (1e-5, 1e-5, 1e-4)
 
@@ -163,10 +169,6 @@ def monte_carlo(
     cfg = default_config() if config is None else config
     exp = cfg.experiment
     validate_experiment(exp)
-    if exp.plant != "paper":
-        raise InvalidParameterError(
-            f"monte_carlo runs on the 'paper' plant in this version, got plant {exp.plant!r}"
-        )
     if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
         raise InvalidParameterError(f"trials must be an integer >= 1, got {trials!r}")
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**64:
@@ -176,7 +178,9 @@ def monte_carlo(
     rnd = Randomization() if randomization is None else randomization
     ref = _reference(cfg, profile)
     controller = cfg.make_controller()
-    plant = _core.PaperPlant(cfg.robot, dt=cfg.controller.dt)
+    from .experiments import make_plant
+
+    plant = make_plant(exp.plant, cfg)
     scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
     if chunk is None:
         chunk = trials if progress is None else max(1, math.ceil(trials / 50))
@@ -203,6 +207,7 @@ def monte_carlo(
                 mass=rnd.mass,
                 inertia=rnd.inertia,
                 friction=rnd.friction,
+                motor=rnd.motor,
                 disturbance=rnd.disturbance,
                 noise=rnd.noise,
             )

@@ -75,7 +75,7 @@ class SimulationResult:
 
 def simulate(
     controller: _core.Controller,
-    plant: _core.PaperPlant,
+    plant: _core.PaperPlant | _core.WheeledPlant,
     pos: ArrayLike,
     vel: ArrayLike | None = None,
     acc: ArrayLike | None = None,
@@ -89,7 +89,7 @@ def simulate(
     controller : Controller
         Its robot, gains, period and options are used; the object itself is not modified (the
         run starts from a copy reset at ``q0``).
-    plant : PaperPlant
+    plant : PaperPlant or WheeledPlant
         Must have the controller's ``dt``; copied, not modified.
     pos : array_like, shape (N, 3)
         Reference position at t_k = k dt (m, m, rad).

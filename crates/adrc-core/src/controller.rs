@@ -8,6 +8,7 @@ use crate::error::{each3, finite, non_negative, positive, AdrcError, Result};
 use crate::faults::{self, status, FaultPolicy};
 use crate::model::Robot;
 use crate::observer::{Observer, ObserverGains, ObserverKind};
+use crate::shaping::Shaper;
 
 /// Every gain of the scheme, per axis (x, y, theta).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -123,6 +124,7 @@ pub struct Controller {
     m_c3: Vector3<f64>,
     pub(crate) observer: Observer,
     pub(crate) filter: Butterworth3,
+    pub(crate) shaper: Shaper,
     pub(crate) tau_prev: Vector3<f64>,
     pub(crate) gamma_hat: Vector3<f64>,
     pub(crate) filter_output: Vector3<f64>,
@@ -155,6 +157,7 @@ impl Controller {
             m_c3: robot.inertia().component_mul(&gains.observer.c3),
             observer: Observer::new(&robot, gains.observer, dt, options.observer)?,
             filter,
+            shaper: Shaper::off(),
             tau_prev: Vector3::zeros(),
             gamma_hat: Vector3::zeros(),
             filter_output: Vector3::zeros(),
@@ -171,6 +174,7 @@ impl Controller {
     pub fn reset(&mut self, y0: &Vector3<f64>, v0: &Vector3<f64>) {
         self.observer.reset(y0, v0);
         self.filter.reset();
+        self.shaper.set_state(Vector3::zeros(), Vector3::zeros());
         self.tau_prev = Vector3::zeros();
         self.gamma_hat = Vector3::zeros();
         self.filter_output = Vector3::zeros();
@@ -362,8 +366,29 @@ impl Controller {
         if self.options.rejection {
             tau -= self.gamma_hat;
         }
+        if self.shaper.is_on() {
+            tau = self.shaper.apply(&tau, self.options.dt);
+        }
         self.tau_prev = tau;
         tau
+    }
+
+    /// Actuator-signal shaping: rate (N/s) and jerk (N/s²) limits on the output force, per
+    /// axis (infinite: off). The shaped force is what `step` returns and what the observer
+    /// takes as applied. Starts from the last output.
+    ///
+    /// # Errors
+    /// A limit that is NaN or not positive.
+    pub fn set_shaping(&mut self, rate: [f64; 3], jerk: [f64; 3]) -> Result<()> {
+        let mut s = Shaper::new(rate, jerk)?;
+        s.set_state(self.tau_prev, Vector3::zeros());
+        self.shaper = s;
+        Ok(())
+    }
+
+    /// The shaping limiter (limits and state).
+    pub fn shaper(&self) -> &Shaper {
+        &self.shaper
     }
 
     /// [`Self::step`] that first checks that every input is finite.

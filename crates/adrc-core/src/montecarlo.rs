@@ -198,8 +198,12 @@ pub struct Randomization {
     pub inertia: f64,
     /// True friction `mu_i (1 + u_i)`, `u_i ~ U(-friction, friction)` per axis.
     pub friction: f64,
-    /// Constant external disturbance `U(-d_i, d_i)` per axis (N, N, N m).
+    /// Constant external disturbance `U(-d_i, d_i)` per axis (N, N, N m); the paper's plant
+    /// only (the wheeled plant has no external force input).
     pub disturbance: Vector3<f64>,
+    /// Motor constants R, Kt, Ke times `(1 + u)`, `u ~ U(-motor, motor)` each; the wheeled
+    /// plant only.
+    pub motor: f64,
     /// Measurement noise standard deviation per axis (m, m, rad).
     pub noise: Vector3<f64>,
 }
@@ -213,10 +217,17 @@ impl Randomization {
         mass: f64,
         inertia: f64,
         friction: f64,
+        motor: f64,
         disturbance: [f64; 3],
         noise: [f64; 3],
     ) -> Result<Self> {
-        for (name, v) in [("mass", mass), ("inertia", inertia), ("friction", friction)] {
+        let widths = [
+            ("mass", mass),
+            ("inertia", inertia),
+            ("friction", friction),
+            ("motor", motor),
+        ];
+        for (name, v) in widths {
             crate::error::non_negative(name, v)?;
             if v >= 1.0 {
                 return Err(AdrcError::OutOfRange {
@@ -233,8 +244,30 @@ impl Randomization {
             inertia,
             friction,
             disturbance: disturbance.into(),
+            motor,
             noise: noise.into(),
         })
+    }
+
+    /// Draws one trial's wheeled plant configuration from `base`: multipliers of mass, yaw
+    /// inertia, contact and motor friction, R, Kt, Ke, then the sensor-noise seed, in that order.
+    pub fn draw_wheeled(
+        &self,
+        base: &crate::wheeled::WheeledPlantConfig,
+        rng: &mut Rng,
+    ) -> crate::wheeled::WheeledPlantConfig {
+        let mut u = |w: f64| 1.0 + rng.uniform_range(-w, w);
+        let mut cfg = *base;
+        let m = &mut cfg.multipliers;
+        m.mass *= u(self.mass);
+        m.yaw_inertia *= u(self.inertia);
+        m.contact_friction *= u(self.friction);
+        m.motor_friction *= u(self.friction);
+        m.resistance *= u(self.motor);
+        m.torque_constant *= u(self.motor);
+        m.back_emf_constant *= u(self.motor);
+        cfg.seed = rng.next_u64();
+        cfg
     }
 
     /// Draws one trial's paper plant configuration (uncertainty and disturbance) from `base`,

@@ -7,6 +7,7 @@
 //! multiplies the net torque by `eta G` in both power directions (a constant-efficiency model),
 //! and the rotor inertia reflects to the wheel as `eta G² J_r`. `w_m = G w_wheel`.
 
+use crate::contact::smooth_sign;
 use crate::error::{finite, non_negative, positive, AdrcError, Result};
 
 /// Datasheet values of a DC gear motor, from which [`Motor`] is derived (`docs/plant.md`, 2.1).
@@ -177,7 +178,8 @@ impl Motor {
     /// Friction torque (N m) at motor speed `wm` (rad/s), motor shaft.
     #[inline]
     pub fn friction(&self, wm: f64) -> f64 {
-        self.coulomb_friction * (wm / self.friction_smoothing).tanh() + self.viscous_friction * wm
+        self.coulomb_friction * smooth_sign(wm / self.friction_smoothing)
+            + self.viscous_friction * wm
     }
 
     /// Forward model: (torque at the wheel (N m), armature current (A)) at armature voltage `v`
@@ -187,9 +189,7 @@ impl Motor {
     pub fn wheel_torque(&self, v: f64, w: f64) -> (f64, f64) {
         let wm = self.gear_ratio * w;
         let i = (v - self.back_emf_constant * wm) / self.resistance;
-        let t = self.efficiency
-            * self.gear_ratio
-            * (self.torque_constant * i - self.friction(wm));
+        let t = self.efficiency * self.gear_ratio * (self.torque_constant * i - self.friction(wm));
         (t, i)
     }
 
@@ -240,8 +240,8 @@ impl Motor {
         if drive <= 0.0 {
             return 0.0;
         }
-        let damp = self.torque_constant * self.back_emf_constant / self.resistance
-            + self.viscous_friction;
+        let damp =
+            self.torque_constant * self.back_emf_constant / self.resistance + self.viscous_friction;
         (drive / (self.gear_ratio * damp)).copysign(v)
     }
 
@@ -250,6 +250,43 @@ impl Motor {
         self.efficiency
             * self.gear_ratio
             * (self.torque_constant * v / self.resistance - self.coulomb_friction)
+    }
+}
+
+/// [`Motor::wheel_torque`] with the divisions done once: the plant's inner loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotorCoefficients {
+    inv_r: f64,
+    emf: f64,
+    kt: f64,
+    coulomb: f64,
+    coulomb_gain: f64,
+    viscous: f64,
+}
+
+impl MotorCoefficients {
+    /// (torque at the wheel (N m), armature current (A)) at voltage `v` (V), wheel rate `w`
+    /// (rad/s); equal to [`Motor::wheel_torque`] up to rounding.
+    #[inline]
+    pub fn wheel_torque(&self, v: f64, w: f64) -> (f64, f64) {
+        let i = v * self.inv_r - self.emf * w;
+        let t = self.kt * i - self.coulomb * smooth_sign(self.coulomb_gain * w) - self.viscous * w;
+        (t, i)
+    }
+}
+
+impl Motor {
+    /// The coefficients of the forward model at the wheel.
+    pub fn coefficients(&self) -> MotorCoefficients {
+        let eg = self.efficiency * self.gear_ratio;
+        MotorCoefficients {
+            inv_r: 1.0 / self.resistance,
+            emf: self.back_emf_constant * self.gear_ratio / self.resistance,
+            kt: eg * self.torque_constant,
+            coulomb: eg * self.coulomb_friction,
+            coulomb_gain: self.gear_ratio / self.friction_smoothing,
+            viscous: eg * self.viscous_friction * self.gear_ratio,
+        }
     }
 }
 
@@ -279,6 +316,16 @@ mod tests {
         assert!((m.stall_wheel_torque(d.voltage) - d.stall_torque).abs() < 1e-12);
         // Kt and Ke from independent data agree within 3 % (SI: ideally equal).
         assert!((m.torque_constant / m.back_emf_constant - 1.0).abs() < 0.03);
+    }
+
+    #[test]
+    fn coefficients_are_the_forward_model() {
+        let m = Motor::default();
+        let c = m.coefficients();
+        for (v, w) in [(12.0, 3.0), (-5.0, 20.0), (0.0, 0.0), (1.0, -1e-3)] {
+            let (a, b) = (m.wheel_torque(v, w), c.wheel_torque(v, w));
+            assert!((a.0 - b.0).abs() < 1e-14 && (a.1 - b.1).abs() < 1e-14);
+        }
     }
 
     #[test]

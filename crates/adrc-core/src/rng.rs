@@ -208,7 +208,10 @@ mod tests {
         assert!((m4 - 3.0).abs() < 5.0 * 96f64.sqrt() / nf.sqrt(), "{m4}");
         let p = 0.682_689_492;
         let frac = inside as f64 / nf;
-        assert!((frac - p).abs() < 5.0 * (p * (1.0 - p) / nf).sqrt(), "{frac}");
+        assert!(
+            (frac - p).abs() < 5.0 * (p * (1.0 - p) / nf).sqrt(),
+            "{frac}"
+        );
     }
 
     #[test]

@@ -260,9 +260,10 @@ impl SensorState {
         let oldest = self.counts[(self.head + len + 1 - self.filled) % len];
         let span = (self.filled - 1) as f64 * self.dt;
         for i in 0..4 {
-            self.speed[i] = (c[i] - oldest[i]) as f64 * self.step / span;
+            self.speed[i] = c[i].wrapping_sub(oldest[i]) as f64 * self.step / span;
         }
-        let dphi = Vector4::from_fn(|i, _| (c[i] - prev[i]) as f64 * self.step);
+        // wrapping: never a panic, even on a non-finite state (counts saturate).
+        let dphi = Vector4::from_fn(|i, _| c[i].wrapping_sub(prev[i]) as f64 * self.step);
         let d = kin.body_twist(&dphi); // body displacement over the period (m, m, rad)
         let (tracker, imu) = self.pose_sample(q);
         let heading = match self.cfg.source {

@@ -11,9 +11,9 @@ use crate::model::Robot;
 use crate::observer::{ObserverGains, ObserverKind};
 
 /// Version of the layout; bumped whenever it changes.
-pub const SNAPSHOT_VERSION: f64 = 1.0;
+pub const SNAPSHOT_VERSION: f64 = 2.0;
 /// Number of values in a snapshot.
-pub const SNAPSHOT_LEN: usize = 1 + 9 + 18 + 3 + 4 + 12 + 6 + 9 + 5;
+pub const SNAPSHOT_LEN: usize = 1 + 9 + 18 + 3 + 4 + 12 + 6 + 9 + 5 + 12;
 
 fn push(out: &mut Vec<f64>, v: &Vector3<f64>) {
     out.extend_from_slice(v.as_slice());
@@ -108,6 +108,11 @@ impl Controller {
             f64::from(self.held),
             self.fault_count as f64,
         ]);
+        let (rate, jerk) = self.shaper.limits();
+        let (f, r) = self.shaper.state();
+        for v in [&rate, &jerk, &f, &r] {
+            push(&mut out, v);
+        }
         out
     }
 
@@ -165,9 +170,20 @@ impl Controller {
         let (tau_prev, gamma_hat, filter_output) = (rd.v3(), rd.v3(), rd.v3());
         let (t_last, pending, status, held, faults) =
             (rd.one(), rd.one(), rd.one(), rd.one(), rd.one());
+        let (rate, jerk) = (rd.three(), rd.three());
+        c.set_shaping(rate, jerk)?;
+        let (shaped, shaped_rate) = (rd.v3(), rd.v3());
         let state_ok = obs
             .iter()
-            .chain([&z1, &z2, &tau_prev, &gamma_hat, &filter_output])
+            .chain([
+                &z1,
+                &z2,
+                &tau_prev,
+                &gamma_hat,
+                &filter_output,
+                &shaped,
+                &shaped_rate,
+            ])
             .all(|v| v.iter().all(|x| x.is_finite()))
             && !t_last.is_infinite()
             && pending.is_finite()
@@ -192,6 +208,7 @@ impl Controller {
         c.status = status as u32;
         c.held = held as u32;
         c.fault_count = faults as u64;
+        c.shaper.set_state(shaped, shaped_rate);
         Ok(c)
     }
 }

@@ -9,11 +9,11 @@
 
 use nalgebra::Vector3;
 
-use crate::contact::{Contact, WheelGeometry};
+use crate::contact::{smooth_sign, Contact, WheelGeometry};
 use crate::error::{positive, AdrcError, Result};
 use crate::kinematics::{body_to_world, Kinematics};
 use crate::model::Robot;
-use crate::motor::Motor;
+use crate::motor::{Motor, MotorCoefficients};
 use crate::plant::{Plant, WheelSignals};
 use crate::sensors::{SensorState, Sensors};
 
@@ -155,9 +155,14 @@ struct Truth {
     ip: f64,
     iw: f64,
     motor: Motor,
+    coefficients: MotorCoefficients,
     traction: f64,
     v_eps: f64,
     c_r: f64,
+    inv_m: f64,
+    inv_ip: f64,
+    inv_iw: f64,
+    inv_v_eps: f64,
 }
 
 /// Per-wheel outputs of one evaluation of the dynamics.
@@ -239,14 +244,21 @@ impl WheeledPlant {
         }
         let m = robot.mass() * k.mass;
         let c = &config.contact;
+        let ip = robot.platform_inertia() * k.yaw_inertia;
+        let iw = robot.wheel_inertia() * k.wheel_inertia + motor.reflected_inertia();
         let truth = Truth {
             m,
-            ip: robot.platform_inertia() * k.yaw_inertia,
-            iw: robot.wheel_inertia() * k.wheel_inertia + motor.reflected_inertia(),
+            ip,
+            iw,
             motor,
+            coefficients: motor.coefficients(),
             traction: c.friction * k.contact_friction * m * c.gravity / 4.0,
             v_eps: c.slip_velocity,
             c_r: c.roller_damping * k.roller_damping,
+            inv_m: 1.0 / m,
+            inv_ip: 1.0 / ip,
+            inv_iw: 1.0 / iw,
+            inv_v_eps: 1.0 / c.slip_velocity,
         };
         let h = dt / config.substeps as f64;
         let rate = Self::stiffest_rate(robot, &truth);
@@ -308,11 +320,11 @@ impl WheeledPlant {
         for i in 0..4 {
             let phid = x[10 + i];
             let (st, sl) = g.contact_velocity(i, vx, vy, w, phid);
-            let ft = -t.traction * (st / t.v_eps).tanh();
+            let ft = -t.traction * smooth_sign(st * t.inv_v_eps);
             let (cx, cy) = g.force(i, ft, -t.c_r * sl);
-            let (tw, cur) = t.motor.wheel_torque(v[i], phid);
+            let (tw, cur) = t.coefficients.wheel_torque(v[i], phid);
             dx[6 + i] = phid;
-            dx[10 + i] = (tw - g.r * cx) / t.iw;
+            dx[10 + i] = (tw - g.r * cx) * t.inv_iw;
             fx += cx;
             fy += cy;
             mz += g.px[i] * cy - g.py[i] * cx;
@@ -322,9 +334,9 @@ impl WheeledPlant {
         dx[0] = x[3];
         dx[1] = x[4];
         dx[2] = x[5];
-        dx[3] = (cs * fx - sn * fy) / t.m;
-        dx[4] = (sn * fx + cs * fy) / t.m;
-        dx[5] = mz / t.ip;
+        dx[3] = (cs * fx - sn * fy) * t.inv_m;
+        dx[4] = (sn * fx + cs * fy) * t.inv_m;
+        dx[5] = mz * t.inv_ip;
         (dx, aux)
     }
 

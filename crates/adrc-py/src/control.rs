@@ -6,8 +6,8 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 
 use crate::convert::{
-    array, array_n3, bool_arg, class_arg, rows3, rows3_any, scalar_or, str_arg, vec3_or, vec_n,
-    vec_n_any, write3,
+    array, array_n3, bool_arg, class_arg, per_axis_any, rows3, rows3_any, scalar_or, str_arg,
+    vec3_or, vec_n, vec_n_any, write3,
 };
 use crate::errors::core;
 use crate::types::{PyGains, PyRobot};
@@ -98,7 +98,8 @@ impl PyController {
 impl PyController {
     #[new]
     #[pyo3(signature = (robot=None, gains=None, dt=None, *, observer=None, rejection=None,
-        strict=None, dt_min=None, dt_max=None, innovation_gate=None))]
+        strict=None, dt_min=None, dt_max=None, innovation_gate=None, shaping_rate=None,
+        shaping_jerk=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         robot: Option<&Bound<'_, PyAny>>,
@@ -110,6 +111,8 @@ impl PyController {
         dt_min: Option<&Bound<'_, PyAny>>,
         dt_max: Option<&Bound<'_, PyAny>>,
         innovation_gate: Option<&Bound<'_, PyAny>>,
+        shaping_rate: Option<&Bound<'_, PyAny>>,
+        shaping_jerk: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let robot =
             class_arg::<PyRobot>(robot, "robot", "a Robot")?.map_or_else(Robot::paper, |r| r.inner);
@@ -134,7 +137,39 @@ impl PyController {
         let mut inner = core(Controller::new(robot, gains, options))?;
         let policy = policy_from(*inner.policy(), strict, dt_min, dt_max, innovation_gate)?;
         core(inner.set_policy(policy))?;
-        Ok(Self { inner })
+        let mut this = Self { inner };
+        this.set_shaping(shaping_rate, shaping_jerk)?;
+        Ok(this)
+    }
+
+    /// Actuator-signal shaping: rate (N/s) and jerk (N/s^2) limits on tau, per axis (a float
+    /// or 3); None or inf: off. The shaped force is returned and fed to the observer.
+    #[pyo3(signature = (rate=None, jerk=None))]
+    fn set_shaping(
+        &mut self,
+        rate: Option<&Bound<'_, PyAny>>,
+        jerk: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let limit = |o: Option<&Bound<'_, PyAny>>, name| -> PyResult<[f64; 3]> {
+            match o {
+                Some(o) if !o.is_none() => per_axis_any(o, name),
+                _ => Ok([f64::INFINITY; 3]),
+            }
+        };
+        let (r, j) = (limit(rate, "shaping_rate")?, limit(jerk, "shaping_jerk")?);
+        core(self.inner.set_shaping(r, j))
+    }
+
+    /// Rate limits of the shaping (N/s, N/s, N m/s); inf: off.
+    #[getter]
+    fn shaping_rate<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.inner.shaper().limits().0.as_slice())
+    }
+
+    /// Jerk limits of the shaping (N/s^2, N/s^2, N m/s^2); inf: off.
+    #[getter]
+    fn shaping_jerk<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.inner.shaper().limits().1.as_slice())
     }
 
     /// Changes the fault policy (arguments left out keep their value).

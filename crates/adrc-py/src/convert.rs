@@ -173,6 +173,16 @@ pub fn per_axis(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<[f64; 3]
     }
 }
 
+/// [`per_axis`] allowing infinities and NaN (for limits that may be "off"; the core checks).
+pub fn per_axis_any(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<[f64; 3]> {
+    if obj.is_instance_of::<PyFloat>() || obj.is_instance_of::<PyInt>() {
+        let x = real(obj, name)?;
+        Ok([x; 3])
+    } else {
+        vec_n_any::<3>(obj, name)
+    }
+}
+
 /// An `(N, 3)` float64 array, row-major, validated (numpy converts lists and other dtypes).
 pub fn rows3(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<f64>> {
     let data = rows3_any(py, obj, name)?;

@@ -1,6 +1,8 @@
 //! `monte_carlo`: seeded trials in parallel in the core, GIL released.
 
-use adrc_core::{monte_carlo, Controller, Move, Noisy, PaperPlant, Randomization, Reference};
+use adrc_core::{
+    monte_carlo, Controller, Move, Noisy, PaperPlant, Randomization, Reference, WheeledPlant,
+};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -9,12 +11,13 @@ use crate::control::PyController;
 use crate::convert::{per_axis, rows3, vec_n};
 use crate::errors::{core, type_error};
 use crate::plant::{check_dt, PyPaperPlant};
+use crate::wheeled::PyWheeledPlant;
 
 /// Runs trials `first .. first + trials`; returns a dict of per-trial metric arrays.
 #[pyfunction]
 #[pyo3(signature = (controller, plant, pos, vel, acc, *, start, goal, held_scale, trials,
-    seed=0, first=0, threads=None, mass=0.0, inertia=0.0, friction=0.0, disturbance=None,
-    noise=None))]
+    seed=0, first=0, threads=None, mass=0.0, inertia=0.0, friction=0.0, motor=0.0,
+    disturbance=None, noise=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn monte_carlo_trials<'py>(
     py: Python<'py>,
@@ -33,6 +36,7 @@ pub fn monte_carlo_trials<'py>(
     mass: f64,
     inertia: f64,
     friction: f64,
+    motor: f64,
     disturbance: Option<&Bound<'py, PyAny>>,
     noise: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
@@ -55,28 +59,48 @@ pub fn monte_carlo_trials<'py>(
         mass,
         inertia,
         friction,
+        motor,
         axis_or_zero(disturbance, "disturbance")?,
         axis_or_zero(noise, "noise")?,
     ))?;
-    let Ok(pp) = plant.cast::<PyPaperPlant>() else {
+    let noise = rnd.noise;
+    let result = if let Ok(pp) = plant.cast::<PyPaperPlant>() {
+        let pp = pp.borrow();
+        check_dt(&ctrl, pp.dt)?;
+        let (robot, base, dt) = (pp.robot, pp.inner.config().clone(), pp.dt);
+        py.detach(|| {
+            let reference = Reference::new(&p, &v, &a)?;
+            monte_carlo(first, trials, seed, threads, &reference, &mv, |rng, _| {
+                let (cfg, noise_seed) = rnd.draw_paper(&robot, &base, rng)?;
+                let plant =
+                    Noisy::new(PaperPlant::new(&robot, cfg, dt)?, noise.into(), noise_seed)?;
+                Ok((ctrl, plant))
+            })
+        })
+    } else if let Ok(wp) = plant.cast::<PyWheeledPlant>() {
+        let wp = wp.borrow();
+        check_dt(&ctrl, wp.dt)?;
+        let (robot, base, dt) = (*wp.inner.robot(), *wp.inner.config(), wp.dt);
+        py.detach(|| {
+            let reference = Reference::new(&p, &v, &a)?;
+            monte_carlo(first, trials, seed, threads, &reference, &mv, |rng, _| {
+                let cfg = rnd.draw_wheeled(&base, rng);
+                let noise_seed = rng.next_u64();
+                let plant = Noisy::new(
+                    WheeledPlant::new(&robot, cfg, dt)?,
+                    noise.into(),
+                    noise_seed,
+                )?;
+                Ok((ctrl, plant))
+            })
+        })
+    } else {
         return Err(type_error(
             "plant",
-            "a PaperPlant",
+            "a PaperPlant or a WheeledPlant",
             plant.get_type().name()?,
         ));
     };
-    let pp = pp.borrow();
-    check_dt(&ctrl, pp.dt)?;
-    let (robot, base, dt) = (pp.robot, pp.inner.config().clone(), pp.dt);
-    let noise = rnd.noise;
-    let result = py.detach(|| {
-        let reference = Reference::new(&p, &v, &a)?;
-        monte_carlo(first, trials, seed, threads, &reference, &mv, |rng, _| {
-            let (cfg, noise_seed) = rnd.draw_paper(&robot, &base, rng)?;
-            let plant = Noisy::new(PaperPlant::new(&robot, cfg, dt)?, noise.into(), noise_seed)?;
-            Ok((ctrl, plant))
-        })
-    });
     let rows = core(result)?;
     let out = PyDict::new(py);
     let n = rows.len();

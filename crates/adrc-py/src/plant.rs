@@ -242,9 +242,14 @@ pub fn simulate<'py>(
         check_dt(&ctrl, p.dt)?;
         return run(py, &ctrl, p.inner.clone(), reference, q0);
     }
+    if let Ok(p) = plant.cast::<crate::wheeled::PyWheeledPlant>() {
+        let p = p.borrow();
+        check_dt(&ctrl, p.dt)?;
+        return run(py, &ctrl, p.inner.clone(), reference, q0);
+    }
     Err(crate::errors::type_error(
         "plant",
-        "a PaperPlant",
+        "a PaperPlant or a WheeledPlant",
         plant.get_type().name()?,
     ))
 }
