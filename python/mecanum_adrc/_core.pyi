@@ -468,6 +468,7 @@ def simulate(
     vel: ArrayLike,
     acc: ArrayLike,
     q0: _Vec | None = None,
+    anti_windup: bool = True,
 ) -> dict[str, _F]:
     """Closed-loop run in Rust with the GIL released; use ``mecanum_adrc.simulate``."""
 

@@ -65,6 +65,11 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--observer", choices=("implicit", "explicit"), help="observer discretization")
     c.add_argument("--no-rejection", action="store_true", help="turn disturbance rejection off")
     c.add_argument(
+        "--no-anti-windup",
+        action="store_true",
+        help="do not tell the observer the force the saturated motors deliver",
+    )
+    c.add_argument(
         "--profiles",
         type=lambda s: tuple(x.strip() for x in s.split(",") if x.strip()),
         help=f"comma-separated subset of {','.join(PROFILE_ORDER)}",
@@ -127,6 +132,8 @@ def _parser() -> argparse.ArgumentParser:
 
 def _apply_overrides(cfg: Config, args: argparse.Namespace) -> Config:
     exp_kw = {}
+    if getattr(args, "no_anti_windup", False):
+        exp_kw["anti_windup"] = False
     if getattr(args, "shaping", None) is not None:
         exp_kw["shaping_rate"], exp_kw["shaping_jerk"] = args.shaping
     for name in ("plant", "sensors", "duration", "settle", "profiles"):

@@ -15,7 +15,8 @@ Schema (units in brackets)::
     [experiment]  start, goal [m, m, rad], duration [s], settle [s], plant = "wheeled" | "paper",
                   sensors = "odometry_imu" | "tracker" | "odometry" | "ideal" (wheeled plant),
                   profiles = [...], accel_fraction (trapezoid) [-],
-                  shaping_rate [N/s], shaping_jerk [N/s^2] (inf: no shaped runs)
+                  shaping_rate [N/s], shaping_jerk [N/s^2] (inf: no shaped runs),
+                  anti_windup = true | false
 """
 
 from __future__ import annotations
@@ -98,6 +99,9 @@ class ExperimentConfig:
         Actuator-signal shaping (the paper's future work 3): when either is finite, every
         profile also runs with these rate (N/s) and jerk (N/s^2) limits on tau, as the rows
         ``<profile>_shaped``. Default inf (no shaped runs).
+    anti_windup : bool
+        Feed the force the saturated motors actually deliver back to the observer (default
+        True); False models a loop without that feedback.
     """
 
     start: tuple[float, float, float] = (0.0, 0.0, 0.0)
@@ -110,6 +114,7 @@ class ExperimentConfig:
     accel_fraction: float = 1.0 / 3.0
     shaping_rate: float = math.inf
     shaping_jerk: float = math.inf
+    anti_windup: bool = True
 
     @property
     def shaped(self) -> bool:
@@ -208,6 +213,12 @@ def _experiment(sec: dict[str, Any]) -> ExperimentConfig:
     for key in ("plant", "sensors"):
         if key in sec:
             kw[key] = sec[key]
+    if "anti_windup" in sec:
+        if not isinstance(sec["anti_windup"], bool):
+            raise InvalidTypeError(
+                f"experiment.anti_windup must be true or false, got {sec['anti_windup']!r}"
+            )
+        kw["anti_windup"] = sec["anti_windup"]
     if "profiles" in sec:
         kw["profiles"] = tuple(sec["profiles"])
     exp = dataclasses.replace(base, **kw)

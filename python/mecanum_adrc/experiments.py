@@ -226,7 +226,13 @@ def run_comparison(config: Config | None = None, **plant_options: Any) -> Compar
             prof = make_profile(kind, exp)
             ref = profiles.grid(prof, dt, t_end=max(t_end, prof.duration + exp.settle))
             res = simulate(
-                controller, plant, ref.position, ref.velocity, ref.acceleration, q0=exp.start
+                controller,
+                plant,
+                ref.position,
+                ref.velocity,
+                ref.acceleration,
+                q0=exp.start,
+                anti_windup=exp.anti_windup,
             )
             summ = metrics.summary(
                 res.time,

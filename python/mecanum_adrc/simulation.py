@@ -81,6 +81,7 @@ def simulate(
     acc: ArrayLike | None = None,
     *,
     q0: ArrayLike | None = None,
+    anti_windup: bool = True,
 ) -> SimulationResult:
     """Run ``controller`` against ``plant`` over a sampled reference, in Rust with the GIL released.
 
@@ -98,6 +99,9 @@ def simulate(
         omitted.
     q0 : array_like, shape (3,), optional
         Initial pose (m, m, rad), default ``pos[0]``; the robot starts at rest.
+    anti_windup : bool
+        Tell the controller the force the plant actually delivered when it differs from the
+        command (actuator saturation), default True; False models a loop without that feedback.
 
     Returns
     -------
@@ -123,5 +127,5 @@ def simulate(
     zeros = np.zeros_like(pos_arr) if pos_arr.ndim == 2 else pos_arr
     vel = zeros if vel is None else vel
     acc = zeros if acc is None else acc
-    out = _core.simulate(controller, plant, pos_arr, vel, acc, q0)
+    out = _core.simulate(controller, plant, pos_arr, vel, acc, q0, anti_windup)
     return SimulationResult(**out)

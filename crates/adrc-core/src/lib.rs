@@ -56,5 +56,5 @@ pub use plant::{Disturbance, PaperPlant, PaperPlantConfig, Plant, WheelSignals};
 pub use rng::{Rng, SplitMix64};
 pub use sensors::{PoseSource, SensorState, Sensors};
 pub use shaping::Shaper;
-pub use sim::{simulate, Reference, SimResult};
+pub use sim::{simulate, simulate_with, Reference, SimResult};
 pub use wheeled::{EquivalentModel, Multipliers, WheeledPlant, WheeledPlantConfig};

@@ -132,6 +132,8 @@ fn push3(out: &mut Vec<f64>, v: &Vector3<f64>) {
 
 /// Runs `controller` (a copy: the argument is left untouched) against `plant` over the reference.
 /// The plant and the controller start at `q0` (default: the first reference position), at rest.
+/// When the plant delivers a force other than the one commanded (saturation), the controller
+/// is told (anti-windup); [`simulate_with`] can turn that off.
 ///
 /// # Errors
 /// `q0` not finite.
@@ -140,6 +142,22 @@ pub fn simulate<P: Plant>(
     plant: &mut P,
     reference: &Reference<'_>,
     q0: Option<[f64; 3]>,
+) -> Result<SimResult> {
+    simulate_with(controller, plant, reference, q0, true)
+}
+
+/// [`simulate`] with the anti-windup feedback of the delivered force on (`anti_windup`) or off
+/// (the observer then believes the commanded force was applied, as a loop without actuator
+/// feedback does).
+///
+/// # Errors
+/// `q0` not finite.
+pub fn simulate_with<P: Plant>(
+    controller: &Controller,
+    plant: &mut P,
+    reference: &Reference<'_>,
+    q0: Option<[f64; 3]>,
+    anti_windup: bool,
 ) -> Result<SimResult> {
     let n = reference.len();
     let q0 = match q0 {
@@ -173,7 +191,7 @@ pub fn simulate<P: Plant>(
         push3(&mut out.x2_hat, &ctrl.observer().x2());
         push3(&mut out.observer_input, &ctrl.observer().sign_term());
         let applied = plant.advance(k, &tau);
-        if applied != tau {
+        if anti_windup && applied != tau {
             ctrl.set_applied_force(&applied);
         }
         push3(&mut out.applied, &applied);

@@ -217,7 +217,8 @@ impl PyPaperPlant {
 
 /// Closed-loop simulation (GIL released). Returns a dict of arrays; see `mecanum_adrc.simulate`.
 #[pyfunction]
-#[pyo3(signature = (controller, plant, pos, vel, acc, q0=None))]
+#[pyo3(signature = (controller, plant, pos, vel, acc, q0=None, anti_windup=true))]
+#[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
     controller: PyRef<'_, PyController>,
@@ -226,6 +227,7 @@ pub fn simulate<'py>(
     vel: &Bound<'py, PyAny>,
     acc: &Bound<'py, PyAny>,
     q0: Option<&Bound<'py, PyAny>>,
+    anti_windup: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let ctrl = controller.inner;
     let reference = [
@@ -240,12 +242,12 @@ pub fn simulate<'py>(
     if let Ok(p) = plant.cast::<PyPaperPlant>() {
         let p = p.borrow();
         check_dt(&ctrl, p.dt)?;
-        return run(py, &ctrl, p.inner.clone(), reference, q0);
+        return run(py, &ctrl, p.inner.clone(), reference, q0, anti_windup);
     }
     if let Ok(p) = plant.cast::<crate::wheeled::PyWheeledPlant>() {
         let p = p.borrow();
         check_dt(&ctrl, p.dt)?;
-        return run(py, &ctrl, p.inner.clone(), reference, q0);
+        return run(py, &ctrl, p.inner.clone(), reference, q0, anti_windup);
     }
     Err(crate::errors::type_error(
         "plant",
@@ -272,11 +274,12 @@ pub fn run<'py, P: Plant + Send>(
     mut plant: P,
     reference: [Vec<f64>; 3],
     q0: Option<[f64; 3]>,
+    anti_windup: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let [p, v, a] = reference;
     let result = py.detach(|| -> adrc_core::Result<_> {
         let r = Reference::new(&p, &v, &a)?;
-        adrc_core::simulate(ctrl, &mut plant, &r, q0)
+        adrc_core::simulate_with(ctrl, &mut plant, &r, q0, anti_windup)
     });
     let r = core(result)?;
     let out = PyDict::new(py);
