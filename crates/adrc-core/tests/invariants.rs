@@ -46,8 +46,8 @@ proptest! {
     }
 
     #[test]
-    fn butterworth_dc_gain_and_stability(wc in 0.1..1000.0f64, dt in 1e-5..1e-2f64) {
-        prop_assume!(wc * dt < 0.9 * std::f64::consts::PI);
+    fn butterworth_dc_gain_and_stability(frac in 1e-5..0.9f64, dt in 1e-5..1e-2f64) {
+        let wc = frac * std::f64::consts::PI / dt; // every cut-off below Nyquist, none rejected
         let c = Biquad::butterworth(wc, dt).unwrap();
         // Poles inside the unit circle: |a2| < 1 and |a1| < 1 + a2 (Jury).
         prop_assert!(c.a2.abs() < 1.0 && c.a1.abs() < 1.0 + c.a2);
