@@ -61,10 +61,19 @@ fn controller_and_plant_steps_do_not_allocate() {
                 let z = Vector3::zeros();
                 let before = ALLOCATIONS.load(Ordering::SeqCst);
                 let mut sum = 0.0;
+                c.set_shaping([200.0; 3], [1e4; 3]).unwrap();
                 for k in 0..10_000 {
                     let tau = c.step(&p.pose(), &target, &z, &z);
                     sum += p.lumped_disturbance(k, &tau)[0];
                     p.advance(k, &tau);
+                    // The guarded path: dropouts, jittering timestamps (clamped or not).
+                    let mut y = p.pose();
+                    if k % 7 == 0 {
+                        y[1] = f64::NAN;
+                    }
+                    let t = (k as f64 + 0.2 * ((k % 5) as f64 - 2.0) / 2.0) * 1e-3;
+                    let tau = c.step_at(&y, &target, &z, &z, Some(t)).unwrap();
+                    sum += tau[0];
                 }
                 let after = ALLOCATIONS.load(Ordering::SeqCst);
                 assert_eq!(after - before, 0, "{observer:?} {integrator:?} {d:?}");
