@@ -299,7 +299,9 @@ class Controller:
     ) -> _F:
         """One :meth:`step` per row of (N, 3) arrays (measurements and reference, e.g. a logged
         run), in Rust with the GIL released; returns tau, shape (N, 3) (N, N, N m)."""
-    def reset(self, y0: _Vec | None = None, v0: _Vec | None = None, *, full: bool = False) -> None:
+    def reset(
+        self, y0: _Vec | None = None, v0: _Vec | None = None, *, full: bool | None = None
+    ) -> None:
         """Bumpless reset: the position estimate jumps to y0 (m, m, rad; default 0), the velocity
         estimate to v0 if given (m/s, m/s, rad/s), while the disturbance estimate, the filter
         and the last force are kept, so the output does not jump. ``full=True`` returns to the
@@ -402,7 +404,7 @@ class Disturbance:
     @property
     def kind(self) -> str:
         """ "none", "constant", "step", "sine" or "samples"."""
-    def at(self, t: float, k: int = 0) -> _F:
+    def at(self, t: float, k: int | None = None) -> _F:
         """delta (N, N, N m) at time t (s) in control period k."""
 
 @final

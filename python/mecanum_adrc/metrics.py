@@ -109,16 +109,38 @@ _AXIS_NAMES = ("x", "y", "theta")
 
 
 def _as_float(x: ArrayLike, name: str) -> FloatArray:
-    """Convert to a float64 array, rejecting non-numeric and ragged input."""
-    if isinstance(x, (str, bytes)):
-        raise InvalidTypeError(f"{name} must be numeric, got {type(x).__name__}")
+    """The shared type check: convert to a float64 array of real numbers.
+
+    Ints and NumPy integer/float scalars and arrays are accepted. ``None``, strings (also
+    numeric ones such as ``"1.0"``), bytes, bools (Python, NumPy, or arrays of them), complex
+    numbers, dicts and other objects raise :class:`InvalidTypeError`; ragged nested sequences
+    raise :class:`ShapeError`. Messages name ``name``.
+    """
+    if isinstance(x, (bool, np.bool_)) or x is None or isinstance(x, (str, bytes, dict)):
+        raise InvalidTypeError(f"{name} must be numeric, got {type(x).__name__} {x!r}")
+    if isinstance(x, int):  # also ints beyond the int64 range
+        try:
+            return np.array(float(x))
+        except OverflowError:
+            raise InvalidParameterError(f"{name} must be finite, got {x!r}") from None
     try:
         a = np.asarray(x)
     except ValueError as exc:  # ragged nested sequences
         raise ShapeError(f"{name} is not a rectangular array: {exc}") from None
-    if a.dtype.kind not in "biuf":
-        raise InvalidTypeError(f"{name} must contain real numbers, got dtype {a.dtype}")
+    except TypeError as exc:  # a failing __array__
+        raise InvalidTypeError(f"{name} must be numeric: {exc}") from None
+    if a.dtype.kind not in "iuf":
+        kind = "bools, not numbers" if a.dtype.kind == "b" else f"dtype {a.dtype}"
+        raise InvalidTypeError(f"{name} must contain real numbers, got {kind}")
     return a.astype(np.float64, copy=False)
+
+
+def _real(v: Any, name: str) -> float:
+    """A real scalar as a Python float (type checked by :func:`_as_float`, value not)."""
+    a = _as_float(v, name)
+    if a.ndim != 0:
+        raise InvalidTypeError(f"{name} must be a real number, got an array of shape {a.shape}")
+    return float(a)
 
 
 def _check_finite(a: FloatArray, name: str) -> None:
@@ -195,10 +217,7 @@ def _per_axis(v: ArrayLike, m: int, name: str, *, finite: bool = True) -> FloatA
 
 
 def _positive(v: float, name: str, *, allow_zero: bool = False) -> float:
-    try:
-        x = float(v)
-    except (TypeError, ValueError):
-        raise InvalidTypeError(f"{name} must be a real number, got {v!r}") from None
+    x = _real(v, name)
     if not np.isfinite(x) or x < 0 or (x == 0 and not allow_zero):
         bound = ">= 0" if allow_zero else "> 0"
         raise InvalidParameterError(f"{name} must be finite and {bound}, got {v!r}")
@@ -488,10 +507,7 @@ def settling_time(
 
 
 def _fraction(v: float, name: str) -> float:
-    try:
-        x = float(v)
-    except (TypeError, ValueError):
-        raise InvalidTypeError(f"{name} must be a real number, got {v!r}") from None
+    x = _real(v, name)
     if not (np.isfinite(x) and 0.0 < x < 1.0):
         raise InvalidParameterError(f"{name} must be in the open interval (0, 1), got {v!r}")
     return x
@@ -849,6 +865,8 @@ def mechanical_work(
     T, one_t = _signal(tau, "tau", tt.size)
     V, one_v = _signal(qdot, "qdot", tt.size)
     _same_shape(T, V, "tau", "qdot", one_t, one_v)
+    if not isinstance(per_axis, (bool, np.bool_)):
+        raise InvalidTypeError(f"per_axis must be a bool, got {type(per_axis).__name__}")
     if per_axis:
         return _out(_trapz(tt, np.abs(T * V)), one_t)
     return float(_trapz(tt, np.abs(np.sum(T * V, axis=1))[:, None])[0])

@@ -129,14 +129,47 @@ class ProfileSample(NamedTuple):
 # --------------------------------------------------------------------------------------------
 
 
+_REAL_SCALARS = (int, float, np.integer, np.floating)
+
+
+def _as_real(value: Any, name: str, what: str, *, copy: bool = False) -> np.ndarray:
+    """The shared type check: ``value`` as a float64 array of real numbers, any shape.
+
+    Ints and NumPy integer or float scalars and arrays are accepted. Raises
+    :class:`InvalidTypeError` naming ``name`` (``what`` says what was expected) for ``None``,
+    strings (also numeric ones such as ``"1.0"``), bytes, bools (Python, NumPy, or arrays of
+    them), complex numbers, dicts and other objects.
+    """
+    if isinstance(value, _REAL_SCALARS) and not isinstance(value, (bool, np.bool_)):
+        try:  # fast path for scalars; float() also takes ints beyond the int64 range
+            return np.array(float(value))
+        except OverflowError:
+            raise InvalidParameterError(f"{name} must be finite, got {value!r}") from None
+    if value is None or isinstance(value, (str, bytes, bool, np.bool_, complex, dict)):
+        raise InvalidTypeError(f"{name} must be {what}, got {type(value).__name__} {value!r}")
+    try:
+        arr = np.array(value, copy=copy) if copy else np.asarray(value)
+    except (TypeError, ValueError) as exc:  # ragged nested sequences, failing __array__
+        raise InvalidTypeError(f"{name} must be {what}, got {value!r} ({exc})") from None
+    if arr.dtype.kind not in "iuf":
+        raise InvalidTypeError(
+            f"{name} must be {what}, got {type(value).__name__} of dtype {arr.dtype}"
+            + (" (bools are not numbers here)" if arr.dtype.kind == "b" else "")
+        )
+    return arr.astype(np.float64, copy=False)
+
+
+def _as_float(value: Any, name: str, what: str) -> float:
+    """A real scalar as a Python float (type checked, value not)."""
+    arr = _as_real(value, name, what)
+    if arr.ndim != 0:
+        raise InvalidTypeError(f"{name} must be {what}, got an array of shape {arr.shape}")
+    return float(arr)
+
+
 def _as_times(t: Any, name: str = "t") -> np.ndarray:
     """Float array of times; raise unless every entry is >= 0 (``+inf`` allowed)."""
-    try:
-        arr = np.asarray(t, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InvalidTypeError(
-            f"{name} must be a real number or an array of real numbers (s), got {t!r}"
-        ) from exc
+    arr = _as_real(t, name, "a real number or an array of real numbers (s)")
     if not np.all(arr >= 0.0):  # also False for NaN: one pass in the common case
         if np.isnan(arr).any():
             raise InvalidParameterError(f"{name} must not be NaN (expected times >= 0 s)")
@@ -145,12 +178,7 @@ def _as_times(t: Any, name: str = "t") -> np.ndarray:
 
 
 def _as_pose(value: Any, name: str) -> np.ndarray:
-    try:
-        arr = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InvalidTypeError(
-            f"{name} must be 3 real numbers {_AXES} in (m, m, rad), got {value!r}"
-        ) from exc
+    arr = _as_real(value, name, f"3 real numbers {_AXES} in (m, m, rad)", copy=True)
     if arr.shape != (3,):
         raise ShapeError(f"{name} must have length 3 {_AXES}, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
@@ -163,20 +191,22 @@ def _as_pose(value: Any, name: str) -> np.ndarray:
 
 def _as_positive(value: Any, name: str, unit: str) -> float:
     """A finite scalar > 0."""
-    try:
-        x = float(value)
-    except (TypeError, ValueError) as exc:
-        raise InvalidTypeError(f"{name} must be a real number > 0 ({unit}), got {value!r}") from exc
+    x = _as_float(value, name, f"a real number > 0 ({unit})")
     if not (math.isfinite(x) and x > 0.0):
         raise InvalidParameterError(f"{name} must be finite and > 0 ({unit}), got {value!r}")
     return x
 
 
+def _as_nonneg(value: Any, name: str, unit: str) -> float:
+    """A finite scalar >= 0."""
+    x = _as_float(value, name, f"a real number >= 0 ({unit})")
+    if not (math.isfinite(x) and x >= 0.0):
+        raise InvalidParameterError(f"{name} must be finite and >= 0 ({unit}), got {value!r}")
+    return x
+
+
 def _as_positive_array(value: Any, name: str, unit: str) -> np.ndarray:
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InvalidTypeError(f"{name} must be real numbers > 0 ({unit}), got {value!r}") from exc
+    arr = _as_real(value, name, f"real numbers > 0 ({unit})")
     if not np.all(np.isfinite(arr) & (arr > 0.0)):
         raise InvalidParameterError(f"{name} must be finite and > 0 ({unit}), got {value!r}")
     return arr
@@ -184,12 +214,7 @@ def _as_positive_array(value: Any, name: str, unit: str) -> np.ndarray:
 
 def _as_axis_limit(value: Any, name: str, unit: str) -> np.ndarray:
     """A per-axis limit: a scalar (same for all axes) or a 3-vector, finite and > 0."""
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InvalidTypeError(
-            f"{name} must be a real number or 3 real numbers {_AXES} > 0 ({unit}), got {value!r}"
-        ) from exc
+    arr = _as_real(value, name, f"a real number or 3 real numbers {_AXES} > 0 ({unit})")
     if arr.shape not in ((), (3,)):
         raise ShapeError(
             f"{name} must be a scalar or have length 3 {_AXES} ({unit}), got shape {arr.shape}"
@@ -801,7 +826,7 @@ def jerk_limited_times(distance: Any, v_max: Any, a_max: Any, j_max: Any) -> Jer
     >>> float(jt.duration)
     2.75
     """
-    D = np.asarray(distance, dtype=np.float64)
+    D = _as_real(distance, "distance", "a real number or an array of real numbers >= 0")
     if not np.all(np.isfinite(D) & (D >= 0.0)):
         raise InvalidParameterError(f"distance must be finite and >= 0, got {distance!r}")
     v = _as_positive_array(v_max, "v_max", "distance/s")
@@ -1335,6 +1360,11 @@ def from_scaling(
             raise InvalidParameterError("duration is only for a callable scaling")
         sc = scaling
     else:
+        if not callable(scaling):
+            raise InvalidTypeError(
+                "scaling must be a TimeScaling or a callable t -> (s, ds, d2s, d3s), got "
+                f"{type(scaling).__name__}"
+            )
         if duration is None:
             raise InvalidParameterError("a callable scaling needs duration (s), > 0")
         sc = CallableScaling(scaling, duration)
@@ -1379,9 +1409,13 @@ def make(kind: str, start: Any, goal: Any, **options: Any) -> Profile:
     >>> make("quintic", [0, 0, 0], [1, 0, 0], duration=2.0).duration
     2.0
     """
+    if not isinstance(kind, str):
+        raise InvalidTypeError(
+            f"kind must be a str, one of {sorted(PROFILES)}, got {type(kind).__name__} {kind!r}"
+        )
     try:
         fn = PROFILES[kind]
-    except (KeyError, TypeError):
+    except KeyError:
         raise InvalidParameterError(
             f"kind must be one of {sorted(PROFILES)}, got {kind!r}"
         ) from None
@@ -1427,15 +1461,9 @@ def grid(profile: Profile, dt: float, t_end: float | None = None) -> ProfileSamp
     >>> g.time.tolist()
     [0.0, 0.25, 0.5, 0.75, 1.0]
     """
+    if not isinstance(profile, Profile):
+        raise InvalidTypeError(f"profile must be a Profile, got {type(profile).__name__}")
     h = _as_positive(dt, "dt", "s")
-    if t_end is None:
-        end = profile.duration
-    else:
-        try:
-            end = float(t_end)
-        except (TypeError, ValueError) as exc:
-            raise InvalidTypeError(f"t_end must be a real number >= 0 (s), got {t_end!r}") from exc
-        if not (math.isfinite(end) and end >= 0.0):
-            raise InvalidParameterError(f"t_end must be finite and >= 0 (s), got {t_end!r}")
+    end = profile.duration if t_end is None else _as_nonneg(t_end, "t_end", "s")
     n = int(math.floor(end / h + 1e-9)) + 1
     return profile.sample(np.arange(n, dtype=np.float64) * h)

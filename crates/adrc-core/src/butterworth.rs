@@ -35,13 +35,25 @@ impl Biquad {
         let w2 = cutoff * cutoff;
         let sq = std::f64::consts::SQRT_2 * cutoff * k;
         let a0 = k * k + sq + w2;
-        Ok(Self {
+        let c = Self {
             b0: w2 / a0,
             b1: 2.0 * w2 / a0,
             b2: w2 / a0,
             a1: 2.0 * (w2 - k * k) / a0,
             a2: (k * k - sq + w2) / a0,
-        })
+        };
+        // wc dt below ~1e-150 underflows: the coefficients are not representable.
+        if [c.b0, c.b1, c.b2, c.a1, c.a2].iter().all(|x| x.is_finite()) && c.b0 > 0.0 {
+            Ok(c)
+        } else {
+            Err(AdrcError::OutOfRange {
+                name: "cutoff",
+                expected: format!(
+                    "with dt = {dt} s giving representable coefficients (cutoff * dt > 1e-150)"
+                ),
+                value: cutoff,
+            })
+        }
     }
 }
 

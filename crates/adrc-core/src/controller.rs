@@ -4,7 +4,9 @@
 use nalgebra::Vector3;
 
 use crate::butterworth::Butterworth3;
-use crate::error::{each3, finite, non_negative, positive, AdrcError, Result};
+use crate::error::{
+    each3, finite, non_negative, period, positive, within, AdrcError, Result, MAX_GAIN, MAX_SIGNAL,
+};
 use crate::faults::{self, status, FaultPolicy};
 use crate::model::Robot;
 use crate::observer::{Observer, ObserverGains, ObserverKind};
@@ -43,11 +45,19 @@ impl Gains {
         k1: [f64; 3],
         k2: [f64; 3],
     ) -> Result<Self> {
+        for (name, v) in [("k1", k1), ("k2", k2)] {
+            for x in each3(name, v, non_negative)? {
+                within(name, x, 0.0, MAX_GAIN, "")?;
+            }
+        }
+        for x in each3("cutoff", cutoff, positive)? {
+            within("cutoff", x, 1e-9, 1e9, "rad/s")?;
+        }
         Ok(Self {
             observer: ObserverGains::new(c1, c2, c3)?,
-            cutoff: each3("cutoff", cutoff, positive)?.into(),
-            k1: each3("k1", k1, non_negative)?.into(),
-            k2: each3("k2", k2, non_negative)?.into(),
+            cutoff: cutoff.into(),
+            k1: k1.into(),
+            k2: k2.into(),
         })
     }
 
@@ -56,8 +66,21 @@ impl Gains {
     /// # Errors
     /// `wn` not finite and positive, `zeta` negative or non-finite.
     pub fn from_bandwidth(wn: [f64; 3], zeta: [f64; 3]) -> Result<Self> {
-        each3("wn", wn, positive)?;
-        each3("zeta", zeta, non_negative)?;
+        for x in each3("wn", wn, positive)? {
+            within("wn", x, 1e-9, 1e6, "rad/s")?;
+        }
+        for x in each3("zeta", zeta, non_negative)? {
+            within("zeta", x, 0.0, 1e6, "")?;
+        }
+        for i in 0..3 {
+            if 2.0 * zeta[i] * wn[i] > MAX_GAIN {
+                return Err(AdrcError::OutOfRange {
+                    name: "zeta",
+                    expected: format!("such that K2 = 2 zeta wn <= {MAX_GAIN:e}"),
+                    value: zeta[i],
+                });
+            }
+        }
         let wn = Vector3::from(wn);
         let zeta = Vector3::from(zeta);
         Ok(Self {
@@ -143,7 +166,7 @@ impl Controller {
     /// # Errors
     /// `dt` not finite and positive, or a cut-off at or above the Nyquist frequency `pi / dt`.
     pub fn new(robot: Robot, gains: Gains, options: ControllerOptions) -> Result<Self> {
-        let dt = positive("dt", options.dt)?;
+        let dt = period("dt", options.dt)?;
         let policy = FaultPolicy::for_period(dt);
         let filter = Butterworth3::new(gains.cutoff.into(), dt)?;
         policy.validate(dt, gains.cutoff.max())?;
@@ -213,8 +236,9 @@ impl Controller {
         observer.set_state(self.observer.state());
         let m_c3 = self.m.component_mul(&gains.observer.c3);
         let z = Vector3::from_fn(|i, _| {
-            if m_c3[i] > 0.0 {
-                self.gamma_hat[i] / m_c3[i]
+            let z = self.gamma_hat[i] / m_c3[i];
+            if m_c3[i] > 0.0 && z.is_finite() {
+                z
             } else {
                 0.0
             }
@@ -261,7 +285,7 @@ impl Controller {
             ("acc_ref", acc_ref),
         ] {
             for x in v.iter() {
-                finite(name, *x)?;
+                within(name, *x, -MAX_SIGNAL, MAX_SIGNAL, "(m, rad, s)")?;
             }
         }
         let raw_dt = match t {
@@ -270,7 +294,11 @@ impl Controller {
             None => self.pending + self.options.dt,
         };
         let recovering = if self.held > 0 { status::RECOVERING } else { 0 };
-        let bad = y.iter().copied().find(|x| !x.is_finite());
+        // NaN, inf, or beyond MAX_SIGNAL (1e9 m): no real pose; a sensor fault.
+        let bad = y
+            .iter()
+            .copied()
+            .find(|x| x.is_nan() || x.abs() > MAX_SIGNAL);
         let pred = self.observer.x1() + raw_dt * self.observer.x2();
         let jump = (y - pred).amax();
         let gated = bad.is_none() && jump > self.policy.innovation_gate;

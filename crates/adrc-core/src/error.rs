@@ -72,6 +72,33 @@ pub fn non_negative(name: &'static str, value: f64) -> Result<f64> {
     }
 }
 
+/// `value` must be finite and in `[lo, hi]` (`unit` for the message).
+pub fn within(name: &'static str, value: f64, lo: f64, hi: f64, unit: &str) -> Result<f64> {
+    finite(name, value)?;
+    if (lo..=hi).contains(&value) {
+        Ok(value)
+    } else {
+        Err(AdrcError::OutOfRange {
+            name,
+            expected: format!("in [{lo:e}, {hi:e}] {unit}"),
+            value,
+        })
+    }
+}
+
+/// Largest magnitude of a gain (C1, C2, C3, K1, K2) and of a force (N).
+pub const MAX_GAIN: f64 = 1e12;
+/// Largest magnitude of a pose, velocity or acceleration the controller accepts (m, rad, s).
+pub const MAX_SIGNAL: f64 = 1e9;
+/// Control periods accepted (s).
+pub const DT_RANGE: (f64, f64) = (1e-7, 10.0);
+
+/// A control or sample period: finite, in [`DT_RANGE`].
+pub fn period(name: &'static str, dt: f64) -> Result<f64> {
+    positive(name, dt)?;
+    within(name, dt, DT_RANGE.0, DT_RANGE.1, "s")
+}
+
 /// Applies `check` to each component of a 3-vector.
 pub fn each3(
     name: &'static str,

@@ -49,6 +49,8 @@ impl FaultPolicy {
     /// # Errors
     /// [`AdrcError`] naming the field.
     pub fn validate(&self, dt: f64, max_cutoff: f64) -> Result<()> {
+        positive("dt", dt)?;
+        positive("max_cutoff", max_cutoff)?;
         positive("dt_min", self.dt_min)?;
         positive("dt_max", self.dt_max)?;
         if self.dt_min > dt {

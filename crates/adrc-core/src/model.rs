@@ -4,7 +4,7 @@
 
 use nalgebra::Vector3;
 
-use crate::error::{each3, non_negative, positive, AdrcError, Result};
+use crate::error::{each3, non_negative, positive, within, AdrcError, Result};
 
 /// Physical parameters of a four-wheel Mecanum robot. Lengths in m, masses in kg, inertias in
 /// kg m², viscous friction in N s/m (x, y) and N m s/rad (theta).
@@ -51,13 +51,23 @@ impl Robot {
         friction: [f64; 3],
     ) -> Result<Self> {
         positive("mass", mass)?;
+        within("mass", mass, 1e-6, 1e6, "kg")?;
         positive("wheel_radius", wheel_radius)?;
+        within("wheel_radius", wheel_radius, 1e-4, 10.0, "m")?;
         non_negative("d1", d1)?;
+        within("d1", d1, 0.0, 1e3, "m")?;
         non_negative("d2", d2)?;
+        within("d2", d2, 0.0, 1e3, "m")?;
         positive("d1 + d2", d1 + d2)?;
+        within("d1 + d2", d1 + d2, 1e-4, 2e3, "m")?;
         positive("platform_inertia", platform_inertia)?;
+        within("platform_inertia", platform_inertia, 1e-12, 1e9, "kg m^2")?;
         positive("wheel_inertia", wheel_inertia)?;
+        within("wheel_inertia", wheel_inertia, 1e-15, 1e6, "kg m^2")?;
         each3("friction", friction, non_negative)?;
+        for f in friction {
+            within("friction", f, 0.0, 1e9, "N s/m or N m s/rad")?;
+        }
         Ok(Self {
             mass,
             wheel_radius,
@@ -151,10 +161,15 @@ impl Uncertainty {
         for i in 0..3 {
             crate::error::finite("mass_error", dm[i])?;
             crate::error::finite("friction_error", dmu[i])?;
-            if m[i] + dm[i] <= 0.0 {
+            within("friction_error", dmu[i], -1e9, 1e9, "N s/m or N m s/rad")?;
+            // The true inertia stays between 0.1 % and 10^6 times the model's.
+            if m[i] + dm[i] < 1e-3 * m[i] || m[i] + dm[i] > 1e6 * m[i] {
                 return Err(AdrcError::OutOfRange {
                     name: "mass_error",
-                    expected: format!("> -M[{i}] = {}", -m[i]),
+                    expected: format!(
+                        "such that M + mass_error is in [1e-3 M, 1e6 M], M[{i}] = {}",
+                        m[i]
+                    ),
                     value: dm[i],
                 });
             }

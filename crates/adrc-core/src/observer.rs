@@ -6,7 +6,7 @@ use std::str::FromStr;
 
 use nalgebra::Vector3;
 
-use crate::error::{each3, non_negative, positive, AdrcError, Result};
+use crate::error::{each3, non_negative, AdrcError, Result};
 use crate::model::Robot;
 
 /// How the observer's continuous equations are discretized.
@@ -79,10 +79,15 @@ impl ObserverGains {
     /// # Errors
     /// A gain is negative or non-finite.
     pub fn new(c1: [f64; 3], c2: [f64; 3], c3: [f64; 3]) -> Result<Self> {
+        for (name, v) in [("c1", c1), ("c2", c2), ("c3", c3)] {
+            for x in each3(name, v, non_negative)? {
+                crate::error::within(name, x, 0.0, crate::error::MAX_GAIN, "")?;
+            }
+        }
         Ok(Self {
-            c1: each3("c1", c1, non_negative)?.into(),
-            c2: each3("c2", c2, non_negative)?.into(),
-            c3: each3("c3", c3, non_negative)?.into(),
+            c1: c1.into(),
+            c2: c2.into(),
+            c3: c3.into(),
         })
     }
 }
@@ -102,7 +107,15 @@ impl Interval {
     fn new(a: &Vector3<f64>, gains: &ObserverGains, dt: f64) -> Self {
         let g = a.map(|ai| 1.0 + ai * dt);
         let big_a = Vector3::from_fn(|i, _| 1.0 + gains.c1[i] * dt + gains.c2[i] * dt * dt / g[i]);
-        let h = Vector3::from_fn(|i, _| gains.c3[i] * dt * dt / g[i]);
+        // A C3 so small that h underflows (or 1/h overflows) acts as C3 = 0.
+        let h = Vector3::from_fn(|i, _| {
+            let h = gains.c3[i] * dt * dt / g[i];
+            if h > 0.0 && (1.0 / h).is_finite() {
+                h
+            } else {
+                0.0
+            }
+        });
         Self {
             dt,
             inv_g: g.map(|x| 1.0 / x),
@@ -134,7 +147,7 @@ impl Observer {
     /// # Errors
     /// `dt` not finite and positive.
     pub fn new(robot: &Robot, gains: ObserverGains, dt: f64, kind: ObserverKind) -> Result<Self> {
-        positive("dt", dt)?;
+        crate::error::period("dt", dt)?;
         let m = robot.inertia();
         let mu = robot.friction();
         let a = mu.component_div(&m);

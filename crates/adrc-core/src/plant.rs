@@ -3,7 +3,7 @@
 
 use nalgebra::Vector3;
 
-use crate::error::{finite, positive, AdrcError, Result};
+use crate::error::{finite, AdrcError, Result};
 use crate::integrator::Integrator;
 use crate::model::{Robot, Uncertainty};
 
@@ -29,7 +29,13 @@ pub enum Disturbance {
 
 fn finite3(name: &'static str, v: &Vector3<f64>) -> Result<()> {
     for x in v.iter() {
-        finite(name, *x)?;
+        crate::error::within(
+            name,
+            *x,
+            -crate::error::MAX_GAIN,
+            crate::error::MAX_GAIN,
+            "",
+        )?;
     }
     Ok(())
 }
@@ -169,7 +175,7 @@ impl PaperPlant {
     /// # Errors
     /// `dt` not finite and positive, `substeps` zero, or an invalid disturbance.
     pub fn new(robot: &Robot, config: PaperPlantConfig, dt: f64) -> Result<Self> {
-        positive("dt", dt)?;
+        crate::error::period("dt", dt)?;
         if config.substeps == 0 {
             return Err(AdrcError::NonPositive {
                 name: "substeps",
@@ -179,6 +185,24 @@ impl PaperPlant {
         config.disturbance.validate()?;
         let m_true = robot.inertia() + config.uncertainty.dm;
         let mu_true = robot.friction() + config.uncertainty.dmu;
+        // Explicit stability of the friction pole: a h within the integrator's real-axis
+        // stability limit (2 for semi-implicit Euler, 2.78 for RK4; with a margin).
+        let limit = match config.integrator {
+            Integrator::SemiImplicitEuler => 1.9,
+            Integrator::Rk4 => 2.5,
+        };
+        let a = (0..3).map(|i| mu_true[i] / m_true[i]).fold(0.0, f64::max);
+        let h = dt / config.substeps as f64;
+        if a.is_nan() || a * h > limit {
+            return Err(AdrcError::OutOfRange {
+                name: "substeps",
+                expected: format!(
+                    ">= {} for dt = {dt} s with this friction and mass (stiffness mu/M = {a:e} 1/s)",
+                    (a * dt / limit).ceil()
+                ),
+                value: config.substeps as f64,
+            });
+        }
         Ok(Self {
             h: dt / config.substeps as f64,
             dt,

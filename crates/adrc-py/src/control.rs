@@ -2,12 +2,12 @@
 
 use adrc_core::{Controller, ControllerOptions, FaultPolicy, Gains, ObserverKind, Robot};
 use nalgebra::Vector3;
-use numpy::{PyArray1, PyArrayMethods};
+use numpy::{PyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use crate::convert::{
-    array, array_n3, bool_arg, class_arg, per_axis_any, rows3, rows3_any, scalar_or, str_arg,
-    vec3_or, vec_n, vec_n_any, write3,
+    array, array_n3, bool_arg, check_real_dtype, class_arg, per_axis_any, real, rows3, rows3_any,
+    scalar_or, str_arg, vec3_or, vec_n, vec_n_any, write3,
 };
 use crate::errors::core;
 use crate::types::{PyGains, PyRobot};
@@ -33,15 +33,30 @@ fn check_out(out: &Bound<'_, PyAny>) -> PyResult<()> {
 }
 
 fn from_state(py: Python<'_>, state: &Bound<'_, PyAny>) -> PyResult<Controller> {
-    let _ = py;
-    let flat: Vec<f64> = match state.cast::<PyArray1<f64>>() {
-        Ok(a) => a
-            .to_vec()
-            .map_err(|e| crate::errors::shape("state", "a contiguous array", e))?,
-        Err(_) => state.extract().map_err(|_| {
-            crate::errors::type_error("state", "a snapshot() array", "another object")
-        })?,
-    };
+    let expected = "a snapshot() array of real numbers";
+    let is_vector = state.is_instance_of::<pyo3::types::PyList>()
+        || state.is_instance_of::<pyo3::types::PyTuple>()
+        || state.cast::<numpy::PyUntypedArray>().is_ok();
+    if !is_vector {
+        return Err(crate::errors::type_error(
+            "state",
+            expected,
+            state.get_type().name()?,
+        ));
+    }
+    let arr = py.import("numpy")?.call_method1("asarray", (state,))?;
+    let arr = arr.cast_into::<numpy::PyUntypedArray>()?;
+    check_real_dtype(&arr, "state", expected)?;
+    if arr.ndim() != 1 {
+        return Err(crate::errors::shape(
+            "state",
+            "one dimension",
+            format!("shape {:?}", arr.shape()),
+        ));
+    }
+    let flat: Vec<f64> = (0..arr.len())
+        .map(|i| arr.get_item(i).and_then(|x| real(&x, "state")))
+        .collect::<PyResult<_>>()?;
     core(Controller::from_flat(&flat))
 }
 
@@ -58,10 +73,7 @@ fn policy_from(
     p.dt_min = scalar_or(dt_min, "dt_min", p.dt_min)?;
     p.dt_max = scalar_or(dt_max, "dt_max", p.dt_max)?;
     if let Some(o) = innovation_gate.filter(|o| !o.is_none()) {
-        let g: f64 = o.extract().map_err(|_| {
-            crate::errors::type_error("innovation_gate", "a real number", "another object")
-        })?;
-        p.innovation_gate = g;
+        p.innovation_gate = real(o, "innovation_gate")?;
     }
     Ok(p)
 }
@@ -335,13 +347,17 @@ impl PyController {
 
     /// Bumpless reset at pose y0 (default: keep the disturbance estimate); `full=True` goes back
     /// to the constructed state at y0, v0.
-    #[pyo3(signature = (y0=None, v0=None, *, full=false))]
+    #[pyo3(signature = (y0=None, v0=None, *, full=None))]
     fn reset(
         &mut self,
         y0: Option<&Bound<'_, PyAny>>,
         v0: Option<&Bound<'_, PyAny>>,
-        full: bool,
+        full: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<()> {
+        let full = match full {
+            Some(o) if !o.is_none() => bool_arg(o, "full")?,
+            _ => false,
+        };
         let y0 = vec3_or(y0, "y0", [0.0; 3])?;
         if full {
             let v0 = vec3_or(v0, "v0", [0.0; 3])?;

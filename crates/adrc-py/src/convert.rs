@@ -2,11 +2,11 @@
 //! Every conversion validates shape, type and finiteness and names the argument in its error.
 
 use nalgebra::Vector3;
-use numpy::{PyArray1, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyFloat, PyInt, PyString};
+use pyo3::types::{PyBool, PyBytes, PyFloat, PyInt, PyList, PyString, PyTuple};
 
-use crate::errors::{core, shape, type_error};
+use crate::errors::{core, shape, type_error, InvalidParameterError};
 
 fn type_name(obj: &Bound<'_, PyAny>) -> String {
     obj.get_type()
@@ -17,11 +17,31 @@ fn type_name(obj: &Bound<'_, PyAny>) -> String {
 
 /// A float from a Python number (bool and str rejected); may be NaN or infinite.
 pub fn real(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<f64> {
-    if obj.is_instance_of::<pyo3::types::PyBool>() || obj.is_instance_of::<PyString>() {
-        return Err(type_error(name, "a real number", type_name(obj)));
+    if obj.is_instance_of::<PyFloat>() && !obj.is_instance_of::<pyo3::types::PyBool>() {
+        return obj.extract();
     }
-    obj.extract()
-        .map_err(|_| type_error(name, "a real number", type_name(obj)))
+    // Python and numpy integers and floats; not bool (numpy's either), complex, str, bytes.
+    let tname = type_name(obj);
+    let numeric = obj.is_instance_of::<PyInt>() || obj.hasattr("__float__").unwrap_or(false);
+    let refused = obj.is_instance_of::<pyo3::types::PyBool>()
+        || tname == "bool"
+        || tname == "bool_"
+        || tname.contains("complex")
+        || obj.is_instance_of::<PyString>()
+        || obj.is_instance_of::<PyBytes>()
+        || obj.cast::<PyUntypedArray>().is_ok();
+    if !numeric || refused {
+        return Err(type_error(name, "a real number", tname));
+    }
+    obj.extract::<f64>().map_err(|_| {
+        if obj.is_instance_of::<PyInt>() {
+            crate::errors::InvalidParameterError::new_err(format!(
+                "{name} is out of range, got {obj}"
+            ))
+        } else {
+            type_error(name, "a real number", type_name(obj))
+        }
+    })
 }
 
 /// A finite float from a Python number (bool and str rejected).
@@ -117,37 +137,41 @@ pub fn vec_n_any<const N: usize>(obj: &Bound<'_, PyAny>, name: &'static str) -> 
                 *o = arr.get_owned([i]).unwrap_or(f64::NAN);
             }
         }
-    } else {
-        if let Ok(arr) = obj.cast::<PyUntypedArray>() {
-            if arr.ndim() != 1 || arr.len() != N {
-                return Err(shape(
-                    name,
-                    &format!("shape ({N},)"),
-                    format!("shape {:?}", arr.shape()),
-                ));
-            }
-        }
-        if obj.is_instance_of::<PyString>()
-            || obj.is_instance_of::<PyFloat>()
-            || obj.is_instance_of::<PyInt>()
-        {
-            return Err(type_error(
+        return Ok(out);
+    }
+    let expected = format!("a sequence of {N} real numbers");
+    if let Ok(arr) = obj.cast::<PyUntypedArray>() {
+        check_real_dtype(arr, name, &expected)?;
+        if arr.ndim() != 1 || arr.len() != N {
+            return Err(shape(
                 name,
-                &format!("a sequence of {N} numbers"),
-                type_name(obj),
+                &format!("shape ({N},)"),
+                format!("shape {:?}", arr.shape()),
             ));
         }
-        let len = obj
-            .len()
-            .map_err(|_| type_error(name, &format!("a sequence of {N} numbers"), type_name(obj)))?;
-        if len != N {
-            return Err(shape(name, &format!("length {N}"), format!("length {len}")));
-        }
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = real(&obj.get_item(i)?, name)?;
-        }
+    } else if !(obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>()) {
+        return Err(type_error(name, &expected, type_name(obj)));
+    }
+    let len = obj
+        .len()
+        .map_err(|_| type_error(name, &expected, type_name(obj)))?;
+    if len != N {
+        return Err(shape(name, &format!("length {N}"), format!("length {len}")));
+    }
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = real(&obj.get_item(i)?, name)?;
     }
     Ok(out)
+}
+
+/// A generalized force (N, N, N m): finite and within `MAX_GAIN` (1e12) per axis.
+pub fn force3(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vector3<f64>> {
+    let v = vec_n::<3>(obj, name)?;
+    let m = adrc_core::error::MAX_GAIN;
+    for x in v {
+        core(adrc_core::error::within(name, x, -m, m, "(N, N, N m)"))?;
+    }
+    Ok(Vector3::from(v))
 }
 
 /// A 3-vector; `None` gives `default`.
@@ -165,21 +189,28 @@ pub fn vec3_or(
 
 /// A 3-vector from a number (repeated on every axis) or a sequence of 3.
 pub fn per_axis(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<[f64; 3]> {
-    if obj.is_instance_of::<PyFloat>() || obj.is_instance_of::<PyInt>() {
+    if is_sequence_like(obj) {
+        vec_n::<3>(obj, name)
+    } else {
         let x = scalar(obj, name)?;
         Ok([x; 3])
-    } else {
-        vec_n::<3>(obj, name)
     }
+}
+
+/// Lists, tuples and numpy arrays (of any rank) are vectors; anything else is a scalar candidate.
+fn is_sequence_like(obj: &Bound<'_, PyAny>) -> bool {
+    obj.is_instance_of::<PyList>()
+        || obj.is_instance_of::<PyTuple>()
+        || obj.cast::<PyUntypedArray>().is_ok()
 }
 
 /// [`per_axis`] allowing infinities and NaN (for limits that may be "off"; the core checks).
 pub fn per_axis_any(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<[f64; 3]> {
-    if obj.is_instance_of::<PyFloat>() || obj.is_instance_of::<PyInt>() {
+    if is_sequence_like(obj) {
+        vec_n_any::<3>(obj, name)
+    } else {
         let x = real(obj, name)?;
         Ok([x; 3])
-    } else {
-        vec_n_any::<3>(obj, name)
     }
 }
 
@@ -194,16 +225,17 @@ pub fn rows3(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &'static str) -> PyRe
 
 /// [`rows3`] without the finiteness check (measurements, which the fault policy handles).
 pub fn rows3_any(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<f64>> {
+    let expected = "an array of real numbers of shape (N, 3)";
+    if obj.is_none() || obj.is_instance_of::<PyString>() || obj.is_instance_of::<PyBytes>() {
+        return Err(type_error(name, expected, type_name(obj)));
+    }
     let np = py.import("numpy")?;
-    let arr = np
-        .call_method1("ascontiguousarray", (obj, "float64"))
-        .map_err(|e| {
-            type_error(
-                name,
-                "an array of numbers of shape (N, 3)",
-                e.value(py).to_string(),
-            )
-        })?;
+    let raw = np
+        .call_method1("asarray", (obj,))
+        .map_err(|e| type_error(name, expected, e.value(py).to_string()))?;
+    let raw = raw.cast_into::<PyUntypedArray>()?;
+    check_real_dtype(&raw, name, expected)?;
+    let arr = np.call_method1("ascontiguousarray", (raw, "float64"))?;
     let arr = arr.cast_into::<PyUntypedArray>()?;
     let sh = arr.shape().to_vec();
     if sh.len() != 2 || sh[1] != 3 || sh[0] == 0 {
@@ -215,18 +247,36 @@ pub fn rows3_any(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &'static str) -> 
     }
     let arr = arr.cast_into::<numpy::PyArray2<f64>>()?;
     let ro = arr.readonly();
-    let data = ro
-        .as_slice()
+    ro.as_slice()
         .map(<[f64]>::to_vec)
-        .map_err(|e| shape(name, "contiguous data", e))?;
-    for &x in &data {
-        core(adrc_core::error::finite(name, x))?;
+        .map_err(|e| shape(name, "contiguous data", e))
+}
+
+/// Integer or floating-point dtypes only: bool, complex, object and string arrays are refused.
+pub fn check_real_dtype(
+    arr: &Bound<'_, PyUntypedArray>,
+    name: &'static str,
+    expected: &str,
+) -> PyResult<()> {
+    let kind = arr.dtype().kind();
+    if matches!(kind, b'f' | b'i' | b'u') {
+        Ok(())
+    } else {
+        Err(type_error(
+            name,
+            expected,
+            format!("an array of dtype kind {:?}", kind as char),
+        ))
     }
-    Ok(data)
 }
 
 /// Writes three values into a preallocated writeable float64 array of shape (3,).
 pub fn write3(out: &Bound<'_, PyAny>, name: &'static str, v: &[f64]) -> PyResult<()> {
+    if let Ok(u) = out.cast::<PyUntypedArray>() {
+        if u.ndim() != 1 || u.len() != 3 {
+            return Err(shape(name, "shape (3,)", format!("shape {:?}", u.shape())));
+        }
+    }
     let arr = out
         .cast::<PyArray1<f64>>()
         .map_err(|_| type_error(name, "a float64 numpy array of shape (3,)", type_name(out)))?;
@@ -259,4 +309,82 @@ pub fn array<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyArray1<f64>> {
 pub fn array_n3(py: Python<'_>, v: Vec<f64>) -> PyResult<Bound<'_, PyAny>> {
     let n = v.len() / 3;
     Ok(PyArray1::from_vec(py, v).reshape([n, 3])?.into_any())
+}
+
+/// An argument with a non-`None` default: absent, or given (an explicit `None` is kept, so that
+/// it can be rejected as a wrong type instead of silently meaning the default).
+pub enum Given<'py> {
+    Absent,
+    Obj(Bound<'py, PyAny>),
+}
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Given<'py> {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        Ok(Self::Obj(obj.to_owned()))
+    }
+}
+
+impl<'py> Given<'py> {
+    /// A finite float; absent gives `default`, `None` is a type error.
+    pub fn scalar(&self, name: &'static str, default: f64) -> PyResult<f64> {
+        match self {
+            Self::Absent => Ok(default),
+            Self::Obj(o) => scalar(o, name),
+        }
+    }
+
+    /// A `bool`; absent gives `default`, `None` is a type error.
+    pub fn flag(&self, name: &'static str, default: bool) -> PyResult<bool> {
+        match self {
+            Self::Absent => Ok(default),
+            Self::Obj(o) => bool_arg(o, name),
+        }
+    }
+
+    /// A `str`; absent gives `default`, `None` is a type error.
+    pub fn string(&self, name: &'static str, expected: &str, default: &str) -> PyResult<String> {
+        match self {
+            Self::Absent => Ok(default.to_owned()),
+            Self::Obj(o) => str_arg(o, name, expected),
+        }
+    }
+}
+
+/// A Python `int` or numpy integer scalar (not a bool) as a Python `int`, else `None`.
+pub fn as_int<'py>(o: &Bound<'py, PyAny>) -> PyResult<Option<Bound<'py, PyAny>>> {
+    if o.is_instance_of::<PyBool>() {
+        return Ok(None);
+    }
+    if o.is_instance_of::<PyInt>() {
+        return Ok(Some(o.clone()));
+    }
+    let integer = o.py().import("numpy")?.getattr("integer")?;
+    if o.is_instance(&integer)? {
+        return Ok(Some(o.call_method0("__index__")?));
+    }
+    Ok(None)
+}
+
+/// A non-negative integer argument no larger than `max`; `None` gives `default`.
+pub fn count_or(
+    obj: Option<&Bound<'_, PyAny>>,
+    name: &'static str,
+    default: u64,
+    max: u64,
+) -> PyResult<u64> {
+    let Some(o) = obj.filter(|o| !o.is_none()) else {
+        return Ok(default);
+    };
+    let Some(i) = as_int(o)? else {
+        let got = o.get_type().name()?;
+        return Err(type_error(name, "an integer", got));
+    };
+    match i.extract::<u64>() {
+        Ok(x) if x <= max => Ok(x),
+        _ => Err(InvalidParameterError::new_err(format!(
+            "{name} must be an integer in [0, {max}], got {i}"
+        ))),
+    }
 }

@@ -21,7 +21,7 @@ use crate::wheeled::PyWheeledPlant;
 #[allow(clippy::too_many_arguments)]
 pub fn monte_carlo_trials<'py>(
     py: Python<'py>,
-    controller: PyRef<'_, PyController>,
+    controller: &Bound<'py, PyAny>,
     plant: &Bound<'py, PyAny>,
     pos: &Bound<'py, PyAny>,
     vel: &Bound<'py, PyAny>,
@@ -40,7 +40,10 @@ pub fn monte_carlo_trials<'py>(
     disturbance: Option<&Bound<'py, PyAny>>,
     noise: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let ctrl: Controller = controller.inner;
+    let ctrl: Controller =
+        crate::convert::class_arg::<PyController>(Some(controller), "controller", "a Controller")?
+            .ok_or_else(|| type_error("controller", "a Controller", "None"))?
+            .inner;
     let (p, v, a) = (
         rows3(py, pos, "pos")?,
         rows3(py, vel, "vel")?,

@@ -10,7 +10,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::control::PyController;
-use crate::convert::{array, array_n3, per_axis, rows3, scalar, vec3_or, vec_n};
+use crate::convert::{
+    array, array_n3, class_arg, count_or, per_axis, rows3, scalar, vec3_or, vec_n, Given,
+};
 use crate::errors::{core, InvalidParameterError};
 use crate::types::PyRobot;
 
@@ -93,9 +95,16 @@ impl PyDisturbance {
     }
 
     /// delta (N, N, N m) at time `t` (s) in control period `k`.
-    #[pyo3(signature = (t, k=0))]
-    fn at<'py>(&self, py: Python<'py>, t: f64, k: usize) -> Bound<'py, PyArray1<f64>> {
-        array(py, self.inner.at(k, t).as_slice())
+    #[pyo3(signature = (t, k=None))]
+    fn at<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+        k: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let t = scalar(t, "t")?;
+        let k = count_or(k, "k", 0, u32::MAX as u64)? as usize;
+        Ok(array(py, self.inner.at(k, t).as_slice()))
     }
 
     fn __repr__(&self) -> String {
@@ -116,28 +125,42 @@ pub struct PyPaperPlant {
 #[pymethods]
 impl PyPaperPlant {
     #[new]
-    #[pyo3(signature = (robot=None, *, dt=1e-3, mass_error=None, friction_error=None,
-        disturbance=None, integrator="rk4", substeps=10))]
+    #[pyo3(signature = (robot=None, *, dt=Given::Absent, mass_error=None, friction_error=None,
+        disturbance=None, integrator=Given::Absent, substeps=Given::Absent),
+        text_signature = "(robot=None, *, dt=0.001, mass_error=None, friction_error=None, \
+        disturbance=None, integrator='rk4', substeps=10)")]
     fn new(
-        robot: Option<PyRef<'_, PyRobot>>,
-        dt: f64,
+        robot: Option<&Bound<'_, PyAny>>,
+        dt: Given<'_>,
         mass_error: Option<&Bound<'_, PyAny>>,
         friction_error: Option<&Bound<'_, PyAny>>,
-        disturbance: Option<PyRef<'_, PyDisturbance>>,
-        integrator: &str,
-        substeps: i64,
+        disturbance: Option<&Bound<'_, PyAny>>,
+        integrator: Given<'_>,
+        substeps: Given<'_>,
     ) -> PyResult<Self> {
-        let robot = robot.map(|r| r.inner).unwrap_or_else(Robot::paper);
+        let robot =
+            class_arg::<PyRobot>(robot, "robot", "a Robot")?.map_or_else(Robot::paper, |r| r.inner);
+        let dt = dt.scalar("dt", 1e-3)?;
         let dm = vec3_or(mass_error, "mass_error", [0.0; 3])?;
         let dmu = vec3_or(friction_error, "friction_error", [0.0; 3])?;
+        let disturbance = class_arg::<PyDisturbance>(disturbance, "disturbance", "a Disturbance")?;
+        let integrator =
+            integrator.string("integrator", "'rk4' or 'semi_implicit_euler'", "rk4")?;
+        let substeps = match substeps {
+            Given::Absent => 10,
+            Given::Obj(o) if o.is_none() => {
+                return Err(crate::errors::type_error("substeps", "an integer", "None"))
+            }
+            Given::Obj(o) => count_or(Some(&o), "substeps", 10, 1_000_000)?,
+        };
         if substeps < 1 {
-            return Err(InvalidParameterError::new_err(format!(
-                "substeps must be >= 1, got {substeps}"
-            )));
+            return Err(InvalidParameterError::new_err(
+                "substeps must be >= 1, got 0",
+            ));
         }
         let config = PaperPlantConfig {
             uncertainty: core(Uncertainty::new(&robot, dm.into(), dmu.into()))?,
-            disturbance: disturbance.map(|d| d.inner.clone()).unwrap_or_default(),
+            disturbance: disturbance.map(|d| d.inner).unwrap_or_default(),
             integrator: core(integrator.parse::<Integrator>())?,
             substeps: substeps as usize,
         };
@@ -166,7 +189,7 @@ impl PyPaperPlant {
 
     /// Advances one control period with `tau` (N, N, N m) held.
     fn advance(&mut self, tau: &Bound<'_, PyAny>) -> PyResult<()> {
-        let tau = Vector3::from(vec_n::<3>(tau, "tau")?);
+        let tau = crate::convert::force3(tau, "tau")?;
         self.inner.advance(self.k, &tau);
         self.k += 1;
         Ok(())
@@ -178,7 +201,7 @@ impl PyPaperPlant {
         py: Python<'py>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let tau = Vector3::from(vec_n::<3>(tau, "tau")?);
+        let tau = crate::convert::force3(tau, "tau")?;
         Ok(array(
             py,
             self.inner.lumped_disturbance(self.k, &tau).as_slice(),
@@ -217,19 +240,23 @@ impl PyPaperPlant {
 
 /// Closed-loop simulation (GIL released). Returns a dict of arrays; see `mecanum_adrc.simulate`.
 #[pyfunction]
-#[pyo3(signature = (controller, plant, pos, vel, acc, q0=None, anti_windup=true))]
+#[pyo3(signature = (controller, plant, pos, vel, acc, q0=None, anti_windup=Given::Absent),
+    text_signature = "(controller, plant, pos, vel, acc, q0=None, anti_windup=True)")]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
-    controller: PyRef<'_, PyController>,
+    controller: &Bound<'py, PyAny>,
     plant: &Bound<'py, PyAny>,
     pos: &Bound<'py, PyAny>,
     vel: &Bound<'py, PyAny>,
     acc: &Bound<'py, PyAny>,
     q0: Option<&Bound<'py, PyAny>>,
-    anti_windup: bool,
+    anti_windup: Given<'py>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let ctrl = controller.inner;
+    let ctrl = class_arg::<PyController>(Some(controller), "controller", "a Controller")?
+        .ok_or_else(|| crate::errors::type_error("controller", "a Controller", "None"))?
+        .inner;
+    let anti_windup = anti_windup.flag("anti_windup", true)?;
     let reference = [
         rows3(py, pos, "pos")?,
         rows3(py, vel, "vel")?,

@@ -4,31 +4,13 @@ use adrc_core::{
     Contact, Motor, MotorDatasheet, Multipliers, Plant, PoseSource, Robot, Sensors, WheeledPlant,
     WheeledPlantConfig,
 };
-use nalgebra::Vector3;
 use numpy::PyArray1;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyInt};
+use pyo3::types::PyDict;
 
-use crate::convert::{array, scalar_or, vec3_or, vec_n};
-use crate::errors::{core, type_error, InvalidParameterError};
+use crate::convert::{array, class_arg, count_or, scalar, scalar_or, vec3_or, vec_n, Given};
+use crate::errors::{core, InvalidParameterError};
 use crate::types::PyRobot;
-
-/// A non-negative integer argument no larger than `max`; `None` gives `default`.
-fn count_or(obj: Option<&Bound<'_, PyAny>>, name: &str, default: u64, max: u64) -> PyResult<u64> {
-    let Some(o) = obj.filter(|o| !o.is_none()) else {
-        return Ok(default);
-    };
-    if o.is_instance_of::<PyBool>() || !o.is_instance_of::<PyInt>() {
-        let got = o.get_type().name()?;
-        return Err(type_error(name, "an integer", got));
-    }
-    match o.extract::<u64>() {
-        Ok(x) if x <= max => Ok(x),
-        _ => Err(InvalidParameterError::new_err(format!(
-            "{name} must be an integer in [0, {max}], got {o}"
-        ))),
-    }
-}
 
 /// A `functools.partial(type(self), **kwargs)` reduction, for pickling frozen classes.
 fn reduce_kw<'py, T: pyo3::PyClass>(
@@ -174,16 +156,22 @@ impl PyMotor {
     }
 
     /// Steady no-load wheel rate (rad/s) at `voltage` (V).
-    fn no_load_wheel_rate(&self, voltage: f64) -> f64 {
-        self.inner.no_load_wheel_rate(voltage)
+    fn no_load_wheel_rate(&self, voltage: &Bound<'_, PyAny>) -> PyResult<f64> {
+        Ok(self.inner.no_load_wheel_rate(scalar(voltage, "voltage")?))
     }
     /// Wheel torque at stall (N m) at `voltage` (V).
-    fn stall_wheel_torque(&self, voltage: f64) -> f64 {
-        self.inner.stall_wheel_torque(voltage)
+    fn stall_wheel_torque(&self, voltage: &Bound<'_, PyAny>) -> PyResult<f64> {
+        Ok(self.inner.stall_wheel_torque(scalar(voltage, "voltage")?))
     }
     /// (wheel torque (N m), current (A)) at `voltage` (V) and wheel rate `wheel_rate` (rad/s).
-    fn wheel_torque(&self, voltage: f64, wheel_rate: f64) -> (f64, f64) {
-        self.inner.wheel_torque(voltage, wheel_rate)
+    fn wheel_torque(
+        &self,
+        voltage: &Bound<'_, PyAny>,
+        wheel_rate: &Bound<'_, PyAny>,
+    ) -> PyResult<(f64, f64)> {
+        let voltage = scalar(voltage, "voltage")?;
+        let wheel_rate = scalar(wheel_rate, "wheel_rate")?;
+        Ok(self.inner.wheel_torque(voltage, wheel_rate))
     }
 
     fn __eq__(&self, other: &Self) -> bool {
@@ -306,11 +294,13 @@ pub struct PySensors {
 #[pymethods]
 impl PySensors {
     #[new]
-    #[pyo3(signature = (*, source="tracker", tracker_noise=None, imu_noise=None, imu_bias=None,
-        encoder_counts=None, speed_window=None, delay=None))]
+    #[pyo3(signature = (*, source=Given::Absent, tracker_noise=None, imu_noise=None,
+        imu_bias=None, encoder_counts=None, speed_window=None, delay=None),
+        text_signature = "(*, source='tracker', tracker_noise=None, imu_noise=None, \
+        imu_bias=None, encoder_counts=None, speed_window=None, delay=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        source: &str,
+        source: Given<'_>,
         tracker_noise: Option<&Bound<'_, PyAny>>,
         imu_noise: Option<&Bound<'_, PyAny>>,
         imu_bias: Option<&Bound<'_, PyAny>>,
@@ -327,7 +317,15 @@ impl PySensors {
             u64::from(u32::MAX),
         )?;
         let inner = Sensors {
-            source: core(source.parse::<PoseSource>())?,
+            source: core(
+                source
+                    .string(
+                        "source",
+                        "'tracker', 'odometry' or 'odometry_imu'",
+                        "tracker",
+                    )?
+                    .parse::<PoseSource>(),
+            )?,
             tracker_noise: scalar_or(tracker_noise, "tracker_noise", d.tracker_noise)?,
             imu_noise: scalar_or(imu_noise, "imu_noise", d.imu_noise)?,
             imu_bias: scalar_or(imu_bias, "imu_bias", d.imu_bias)?,
@@ -426,33 +424,34 @@ pub struct PyMultipliers {
 #[pymethods]
 impl PyMultipliers {
     #[new]
-    #[pyo3(signature = (*, mass=1.0, yaw_inertia=1.0, wheel_inertia=1.0, rotor_inertia=1.0, contact_friction=1.0, roller_damping=1.0, resistance=1.0, torque_constant=1.0, back_emf_constant=1.0, motor_friction=1.0, efficiency=1.0))]
+    #[pyo3(signature = (*, mass=Given::Absent, yaw_inertia=Given::Absent, wheel_inertia=Given::Absent, rotor_inertia=Given::Absent, contact_friction=Given::Absent, roller_damping=Given::Absent, resistance=Given::Absent, torque_constant=Given::Absent, back_emf_constant=Given::Absent, motor_friction=Given::Absent, efficiency=Given::Absent),
+        text_signature = "(*, mass=1.0, yaw_inertia=1.0, wheel_inertia=1.0, rotor_inertia=1.0, contact_friction=1.0, roller_damping=1.0, resistance=1.0, torque_constant=1.0, back_emf_constant=1.0, motor_friction=1.0, efficiency=1.0)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        mass: f64,
-        yaw_inertia: f64,
-        wheel_inertia: f64,
-        rotor_inertia: f64,
-        contact_friction: f64,
-        roller_damping: f64,
-        resistance: f64,
-        torque_constant: f64,
-        back_emf_constant: f64,
-        motor_friction: f64,
-        efficiency: f64,
+        mass: Given<'_>,
+        yaw_inertia: Given<'_>,
+        wheel_inertia: Given<'_>,
+        rotor_inertia: Given<'_>,
+        contact_friction: Given<'_>,
+        roller_damping: Given<'_>,
+        resistance: Given<'_>,
+        torque_constant: Given<'_>,
+        back_emf_constant: Given<'_>,
+        motor_friction: Given<'_>,
+        efficiency: Given<'_>,
     ) -> PyResult<Self> {
         let inner = Multipliers {
-            mass,
-            yaw_inertia,
-            wheel_inertia,
-            rotor_inertia,
-            contact_friction,
-            roller_damping,
-            resistance,
-            torque_constant,
-            back_emf_constant,
-            motor_friction,
-            efficiency,
+            mass: mass.scalar("mass", 1.0)?,
+            yaw_inertia: yaw_inertia.scalar("yaw_inertia", 1.0)?,
+            wheel_inertia: wheel_inertia.scalar("wheel_inertia", 1.0)?,
+            rotor_inertia: rotor_inertia.scalar("rotor_inertia", 1.0)?,
+            contact_friction: contact_friction.scalar("contact_friction", 1.0)?,
+            roller_damping: roller_damping.scalar("roller_damping", 1.0)?,
+            resistance: resistance.scalar("resistance", 1.0)?,
+            torque_constant: torque_constant.scalar("torque_constant", 1.0)?,
+            back_emf_constant: back_emf_constant.scalar("back_emf_constant", 1.0)?,
+            motor_friction: motor_friction.scalar("motor_friction", 1.0)?,
+            efficiency: efficiency.scalar("efficiency", 1.0)?,
         };
         core(inner.validate())?;
         Ok(Self { inner })
@@ -548,24 +547,38 @@ fn arr4<'py>(py: Python<'py>, v: &[f64; 4]) -> Bound<'py, PyArray1<f64>> {
 #[pymethods]
 impl PyWheeledPlant {
     #[new]
-    #[pyo3(signature = (robot=None, *, dt=1e-3, motor=None, contact=None, sensors=None,
-        multipliers=None, battery_voltage=None, friction_compensation=true, substeps=None,
-        seed=None))]
+    #[pyo3(signature = (robot=None, *, dt=Given::Absent, motor=None, contact=None, sensors=None,
+        multipliers=None, battery_voltage=None, friction_compensation=Given::Absent,
+        substeps=None, seed=None),
+        text_signature = "(robot=None, *, dt=0.001, motor=None, contact=None, sensors=None, \
+        multipliers=None, battery_voltage=None, friction_compensation=True, substeps=None, \
+        seed=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        robot: Option<PyRef<'_, PyRobot>>,
-        dt: f64,
-        motor: Option<PyRef<'_, PyMotor>>,
-        contact: Option<PyRef<'_, PyContact>>,
-        sensors: Option<PyRef<'_, PySensors>>,
-        multipliers: Option<PyRef<'_, PyMultipliers>>,
+        robot: Option<&Bound<'_, PyAny>>,
+        dt: Given<'_>,
+        motor: Option<&Bound<'_, PyAny>>,
+        contact: Option<&Bound<'_, PyAny>>,
+        sensors: Option<&Bound<'_, PyAny>>,
+        multipliers: Option<&Bound<'_, PyAny>>,
         battery_voltage: Option<&Bound<'_, PyAny>>,
-        friction_compensation: bool,
+        friction_compensation: Given<'_>,
         substeps: Option<&Bound<'_, PyAny>>,
         seed: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let robot = robot.map(|r| r.inner).unwrap_or_else(Robot::paper);
+        let robot = class_arg::<PyRobot>(robot, "robot", "a Robot or None")?
+            .map(|r| r.inner)
+            .unwrap_or_else(Robot::paper);
+        let dt = dt.scalar("dt", 1e-3)?;
         let d = WheeledPlantConfig::default();
+        let motor = class_arg::<PyMotor>(motor, "motor", "a Motor or None")?;
+        let contact = class_arg::<PyContact>(contact, "contact", "a Contact or None")?;
+        let sensors = class_arg::<PySensors>(sensors, "sensors", "a Sensors or None")?;
+        let multipliers =
+            class_arg::<PyMultipliers>(multipliers, "multipliers", "a Multipliers or None")?;
+        let battery_voltage = scalar_or(battery_voltage, "battery_voltage", d.battery_voltage)?;
+        let friction_compensation =
+            friction_compensation.flag("friction_compensation", d.friction_compensation)?;
         let substeps = count_or(substeps, "substeps", d.substeps as u64, 1_000_000)?;
         if substeps == 0 {
             return Err(InvalidParameterError::new_err(
@@ -577,7 +590,7 @@ impl PyWheeledPlant {
             contact: contact.map(|c| c.inner).unwrap_or(d.contact),
             sensors: sensors.map(|s| s.inner).unwrap_or(d.sensors),
             multipliers: multipliers.map(|m| m.inner).unwrap_or(d.multipliers),
-            battery_voltage: scalar_or(battery_voltage, "battery_voltage", d.battery_voltage)?,
+            battery_voltage,
             friction_compensation,
             substeps: substeps as usize,
             seed: count_or(seed, "seed", 0, u64::MAX)?,
@@ -607,7 +620,7 @@ impl PyWheeledPlant {
         py: Python<'py>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let tau = Vector3::from(vec_n::<3>(tau, "tau")?);
+        let tau = crate::convert::force3(tau, "tau")?;
         let applied = self.inner.advance(self.k, &tau);
         self.k += 1;
         Ok(array(py, applied.as_slice()))
@@ -632,7 +645,7 @@ impl PyWheeledPlant {
         py: Python<'py>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let tau = Vector3::from(vec_n::<3>(tau, "tau")?);
+        let tau = crate::convert::force3(tau, "tau")?;
         Ok(array(
             py,
             self.inner.lumped_disturbance(self.k, &tau).as_slice(),
