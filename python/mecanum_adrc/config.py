@@ -23,14 +23,17 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import sys
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from . import _core
-from .exceptions import InvalidParameterError, InvalidTypeError
+from .exceptions import InvalidParameterError, InvalidTypeError, ShapeError
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -184,15 +187,59 @@ def _section(data: Mapping[str, Any], name: str, keys: tuple[str, ...]) -> dict[
     return dict(sec)
 
 
+def _is_real(x: Any) -> bool:
+    """An int or a float (Python or NumPy), not a bool."""
+    return isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(
+        x, (bool, np.bool_)
+    )
+
+
+def _number(value: Any, name: str) -> float:
+    """``value`` as a float; wrong types raise :class:`InvalidTypeError`, NaN
+    :class:`InvalidParameterError`."""
+    if not _is_real(value):
+        raise InvalidTypeError(f"{name} must be a number, got {type(value).__name__} {value!r}")
+    v = float(value)
+    if math.isnan(v):
+        raise InvalidParameterError(f"{name} must be a number, got NaN")
+    return v
+
+
 def _tuple3(value: Any, name: str) -> tuple[float, float, float]:
-    if not isinstance(value, (list, tuple)) or len(value) != 3:
-        raise InvalidParameterError(f"{name} must be a list of 3 numbers, got {value!r}")
+    if isinstance(value, (str, bytes, bytearray, Mapping)) or not isinstance(
+        value, (list, tuple, np.ndarray)
+    ):
+        raise InvalidTypeError(
+            f"{name} must be a list of 3 numbers, got {type(value).__name__} {value!r}"
+        )
+    if (isinstance(value, np.ndarray) and value.ndim != 1) or len(value) != 3:
+        shape = value.shape if isinstance(value, np.ndarray) else (len(value),)
+        raise ShapeError(f"{name} must be a list of 3 numbers, got shape {shape}")
     out = []
     for x in value:
-        if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
+        if not _is_real(x):
+            raise InvalidTypeError(f"{name} must hold numbers, got {value!r}")
+        if not math.isfinite(x):
             raise InvalidParameterError(f"{name} must hold finite numbers, got {value!r}")
         out.append(float(x))
     return (out[0], out[1], out[2])
+
+
+def _option(value: Any, name: str) -> str:
+    if not isinstance(value, str):
+        raise InvalidTypeError(f"{name} must be a string, got {type(value).__name__} {value!r}")
+    return value
+
+
+def _profiles(value: Any, name: str) -> tuple[str, ...]:
+    if not isinstance(value, (list, tuple)):
+        raise InvalidTypeError(
+            f"{name} must be a list of profile names, got {type(value).__name__} {value!r}"
+        )
+    for p in value:
+        if not isinstance(p, str):
+            raise InvalidTypeError(f"{name} must hold profile names (strings), got {value!r}")
+    return tuple(value)
 
 
 def _experiment(sec: dict[str, Any]) -> ExperimentConfig:
@@ -203,16 +250,13 @@ def _experiment(sec: dict[str, Any]) -> ExperimentConfig:
             kw[key] = _tuple3(sec[key], f"experiment.{key}")
     for key in ("duration", "settle", "accel_fraction", "shaping_rate", "shaping_jerk"):
         if key in sec:
-            v = sec[key]
-            shaping = key.startswith("shaping")
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or math.isnan(v):
-                raise InvalidParameterError(f"experiment.{key} must be a number, got {v!r}")
-            if not shaping and not math.isfinite(v):
+            v = _number(sec[key], f"experiment.{key}")
+            if not key.startswith("shaping") and not math.isfinite(v):
                 raise InvalidParameterError(f"experiment.{key} must be finite, got {v!r}")
-            kw[key] = float(v)
+            kw[key] = v
     for key in ("plant", "sensors"):
         if key in sec:
-            kw[key] = sec[key]
+            kw[key] = _option(sec[key], f"experiment.{key}")
     if "anti_windup" in sec:
         if not isinstance(sec["anti_windup"], bool):
             raise InvalidTypeError(
@@ -220,14 +264,24 @@ def _experiment(sec: dict[str, Any]) -> ExperimentConfig:
             )
         kw["anti_windup"] = sec["anti_windup"]
     if "profiles" in sec:
-        kw["profiles"] = tuple(sec["profiles"])
+        kw["profiles"] = _profiles(sec["profiles"], "experiment.profiles")
     exp = dataclasses.replace(base, **kw)
     validate_experiment(exp)
     return exp
 
 
 def validate_experiment(exp: ExperimentConfig) -> None:
-    """Raise :class:`InvalidParameterError` for an experiment that cannot run."""
+    """Raise :class:`InvalidTypeError` for an experiment of the wrong type or with fields of the
+    wrong types, :class:`InvalidParameterError` for one that cannot run."""
+    if not isinstance(exp, ExperimentConfig):
+        raise InvalidTypeError(f"experiment must be an ExperimentConfig, got {type(exp).__name__}")
+    _option(exp.plant, "plant")
+    _option(exp.sensors, "sensors")
+    _profiles(exp.profiles, "profiles")
+    for key in ("duration", "settle", "accel_fraction", "shaping_rate", "shaping_jerk"):
+        _number(getattr(exp, key), key)
+    for key in ("start", "goal"):
+        _tuple3(getattr(exp, key), key)
     if exp.plant not in PLANTS:
         raise InvalidParameterError(f"plant must be one of {list(PLANTS)}, got {exp.plant!r}")
     if exp.sensors not in SENSORS:
@@ -242,13 +296,13 @@ def validate_experiment(exp: ExperimentConfig) -> None:
             f"profiles must be a non-empty subset of {list(PROFILE_ORDER)}, "
             f"got {list(exp.profiles)}"
         )
-    if not exp.duration > 0:
-        raise InvalidParameterError(f"duration must be > 0 s, got {exp.duration}")
-    if not exp.settle >= 0:
-        raise InvalidParameterError(f"settle must be >= 0 s, got {exp.settle}")
+    if not exp.duration > 0 or not math.isfinite(exp.duration):
+        raise InvalidParameterError(f"duration must be > 0 s and finite, got {exp.duration}")
+    if not exp.settle >= 0 or not math.isfinite(exp.settle):
+        raise InvalidParameterError(f"settle must be >= 0 s and finite, got {exp.settle}")
     if not 0 < exp.accel_fraction <= 0.5:
         raise InvalidParameterError(f"accel_fraction must be in (0, 0.5], got {exp.accel_fraction}")
-    if exp.start == exp.goal:
+    if tuple(exp.start) == tuple(exp.goal):
         raise InvalidParameterError("goal must differ from start: the move has no size")
 
 
@@ -257,9 +311,15 @@ def from_dict(data: Mapping[str, Any]) -> Config:
 
     Raises
     ------
+    InvalidTypeError
+        ``data`` is not a mapping, or a section or value has the wrong type.
     InvalidParameterError
         Unknown sections or keys, or invalid values (the message names them).
     """
+    if not isinstance(data, Mapping):
+        raise InvalidTypeError(
+            f"data must be a mapping of sections (parsed TOML), got {type(data).__name__}"
+        )
     unknown = sorted(set(data) - {"robot", "gains", "controller", "experiment"})
     if unknown:
         raise InvalidParameterError(
@@ -281,9 +341,13 @@ def load_config(path: str | Path) -> Config:
 
     Raises
     ------
+    InvalidTypeError
+        ``path`` is not a string or path-like object.
     InvalidParameterError
         The file is not valid TOML or holds invalid values.
     """
+    if not isinstance(path, (str, bytes, os.PathLike)):
+        raise InvalidTypeError(f"path must be a str or os.PathLike, got {type(path).__name__}")
     try:
         with open(path, "rb") as f:
             data = tomllib.load(f)

@@ -20,7 +20,15 @@ from typing import Any
 import numpy as np
 
 from . import _core, metrics, profiles
-from .config import Config, ExperimentConfig, default_config, validate_experiment
+from .config import (
+    PLANTS,
+    PROFILE_ORDER,
+    Config,
+    ExperimentConfig,
+    default_config,
+    validate_experiment,
+)
+from .exceptions import InvalidParameterError, InvalidTypeError
 from .simulation import SimulationResult, simulate
 
 __all__ = [
@@ -67,7 +75,20 @@ def make_profile(kind: str, exp: ExperimentConfig) -> profiles.Profile:
 
     All timed profiles last ``exp.duration``; trapezoid and jerk-limited reach the cubic's peak
     velocity 1.5 D/T (the jerk-limited one also its peak acceleration 6 D/T^2).
+
+    Raises
+    ------
+    InvalidTypeError
+        ``kind`` is not a string, or ``exp`` not an :class:`ExperimentConfig`.
+    InvalidParameterError
+        ``kind`` is not one of :data:`~mecanum_adrc.config.PROFILE_ORDER`.
     """
+    if not isinstance(kind, str):
+        raise InvalidTypeError(f"profile kind must be a string, got {type(kind).__name__} {kind!r}")
+    if kind not in PROFILE_ORDER:
+        raise InvalidParameterError(f"unknown profile kind {kind!r}; known: {list(PROFILE_ORDER)}")
+    if not isinstance(exp, ExperimentConfig):
+        raise InvalidTypeError(f"exp must be an ExperimentConfig, got {type(exp).__name__}")
     t = exp.duration
     if kind == "step":
         return profiles.step(exp.start, exp.goal)
@@ -88,23 +109,34 @@ def make_profile(kind: str, exp: ExperimentConfig) -> profiles.Profile:
             a_max=6.0 * scale / t**2,
             j_max=72.0 * scale / t**3,
         )
-    raise ValueError(f"unknown profile {kind!r}")  # validated before; defensive
+    raise AssertionError(f"unhandled profile kind {kind!r}")  # pragma: no cover
 
 
 def make_plant(kind: str, config: Config, **options: Any) -> Any:
     """The plant ``kind`` ("wheeled" or "paper") for the configuration's robot and period;
-    the wheeled plant gets the experiment's sensor set unless ``sensors=`` is given."""
+    the wheeled plant gets the experiment's sensor set unless ``sensors=`` is given.
+
+    Raises
+    ------
+    InvalidTypeError
+        ``kind`` is not a string, or ``config`` not a :class:`Config`.
+    InvalidParameterError
+        ``kind`` is not one of :data:`~mecanum_adrc.config.PLANTS`.
+    """
+    if not isinstance(kind, str):
+        raise InvalidTypeError(f"plant kind must be a string, got {type(kind).__name__} {kind!r}")
+    if kind not in PLANTS:
+        raise InvalidParameterError(f"unknown plant kind {kind!r}; known: {list(PLANTS)}")
+    if not isinstance(config, Config):
+        raise InvalidTypeError(f"config must be a Config, got {type(config).__name__}")
     dt = config.controller.dt
     if kind == "paper":
         return _core.PaperPlant(config.robot, dt=dt, **options)
-    if kind == "wheeled":
-        if "sensors" not in options:
-            src = config.experiment.sensors
-            options["sensors"] = (
-                _core.Sensors.ideal() if src == "ideal" else _core.Sensors(source=src)
-            )
-        return _core.WheeledPlant(config.robot, dt=dt, **options)
-    raise ValueError(f"unknown plant {kind!r}")
+    # kind == "wheeled"
+    if "sensors" not in options:
+        src = config.experiment.sensors
+        options["sensors"] = _core.Sensors.ideal() if src == "ideal" else _core.Sensors(source=src)
+    return _core.WheeledPlant(config.robot, dt=dt, **options)
 
 
 @dataclass(frozen=True)
@@ -209,6 +241,8 @@ def run_comparison(config: Config | None = None, **plant_options: Any) -> Compar
     D / d rad for theta, with D the translational displacement and d = d1 + d2.
     """
     cfg = default_config() if config is None else config
+    if not isinstance(cfg, Config):
+        raise InvalidTypeError(f"config must be a Config, got {type(cfg).__name__}")
     exp = cfg.experiment
     validate_experiment(exp)
     dt = cfg.controller.dt

@@ -15,15 +15,15 @@ from __future__ import annotations
 
 import math
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from . import _core, metrics, profiles
-from .config import Config, default_config, validate_experiment
-from .exceptions import InvalidParameterError
+from .config import PROFILE_ORDER, Config, default_config, validate_experiment
+from .exceptions import InvalidParameterError, InvalidTypeError
 
 __all__ = [
     "MonteCarloResult",
@@ -72,6 +72,47 @@ class Randomization:
     motor: float = 0.1
     disturbance: tuple[float, float, float] = (5.0, 5.0, 0.2)
     noise: tuple[float, float, float] = (1e-5, 1e-5, 1e-4)
+
+    def __post_init__(self) -> None:
+        # Types only: the values (ranges, finiteness, lengths) are checked when a run uses them,
+        # so that a Randomization can be built first and rejected by monte_carlo.
+        for name in ("mass", "inertia", "friction", "motor"):
+            _check_real(getattr(self, name), name)
+        for name in ("disturbance", "noise"):
+            _check_reals(getattr(self, name), name)
+
+
+def _check_real(value: Any, name: str) -> None:
+    """Ints, floats and NumPy numbers pass; bool and the rest raise InvalidTypeError."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(
+        value, (int, float, np.integer, np.floating)
+    ):
+        raise InvalidTypeError(f"{name} must be a number, got {type(value).__name__} {value!r}")
+
+
+def _check_reals(value: Any, name: str) -> None:
+    """A sequence (or array) of numbers; its length is checked where it is used."""
+    if isinstance(value, (str, bytes, bytearray, Mapping)) or not isinstance(
+        value, (Sequence, np.ndarray)
+    ):
+        raise InvalidTypeError(
+            f"{name} must be a sequence of 3 numbers, got {type(value).__name__} {value!r}"
+        )
+    for x in np.ravel(value) if isinstance(value, np.ndarray) else value:
+        if isinstance(x, (bool, np.bool_)) or not isinstance(
+            x, (int, float, np.integer, np.floating)
+        ):
+            raise InvalidTypeError(f"{name} must hold numbers, got {value!r}")
+
+
+def _count(value: Any, name: str, minimum: int) -> int:
+    """``value`` as an int in ``[minimum, 2**64)``: ints and NumPy integers, not bools."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise InvalidTypeError(f"{name} must be an integer, got {type(value).__name__} {value!r}")
+    v = int(value)
+    if not minimum <= v < 2**64:
+        raise InvalidParameterError(f"{name} must be an integer in [{minimum}, 2**64), got {v}")
+    return v
 
 
 @dataclass(frozen=True)
@@ -166,15 +207,33 @@ def monte_carlo(
     -------
     MonteCarloResult
     """
+    if config is not None and not isinstance(config, Config):
+        raise InvalidTypeError(f"config must be a Config, got {type(config).__name__}")
     cfg = default_config() if config is None else config
     exp = cfg.experiment
     validate_experiment(exp)
-    if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
-        raise InvalidParameterError(f"trials must be an integer >= 1, got {trials!r}")
-    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**64:
-        raise InvalidParameterError(f"seed must be an integer in [0, 2**64), got {seed!r}")
-    if threads is not None and (not isinstance(threads, int) or threads < 1):
-        raise InvalidParameterError(f"threads must be an integer >= 1, got {threads!r}")
+    if not isinstance(profile, str):
+        raise InvalidTypeError(
+            f"profile must be a string, got {type(profile).__name__} {profile!r}"
+        )
+    if profile not in PROFILE_ORDER:
+        raise InvalidParameterError(
+            f"profile must be one of {list(PROFILE_ORDER)}, got {profile!r}"
+        )
+    trials = _count(trials, "trials", 1)
+    seed = _count(seed, "seed", 0)
+    if threads is not None:
+        threads = _count(threads, "threads", 1)
+    if chunk is not None:
+        chunk = _count(chunk, "chunk", 1)
+    if randomization is not None and not isinstance(randomization, Randomization):
+        raise InvalidTypeError(
+            f"randomization must be a Randomization, got {type(randomization).__name__}"
+        )
+    if progress is not None and not callable(progress):
+        raise InvalidTypeError(
+            f"progress must be callable as progress(done, trials), got {type(progress).__name__}"
+        )
     rnd = Randomization() if randomization is None else randomization
     ref = _reference(cfg, profile)
     controller = cfg.make_controller()
@@ -184,8 +243,6 @@ def monte_carlo(
     scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
     if chunk is None:
         chunk = trials if progress is None else max(1, math.ceil(trials / 50))
-    if chunk < 1:
-        raise InvalidParameterError(f"chunk must be >= 1, got {chunk}")
     parts: list[dict[str, np.ndarray]] = []
     done = 0
     while done < trials:

@@ -14,6 +14,11 @@ use crate::plant::Plant;
 use crate::rng::{Rng, SplitMix64};
 use crate::sim::Reference;
 
+/// Largest number of trials in one call (results are kept in memory).
+pub const MAX_TRIALS: usize = 100_000_000;
+/// Largest worker-thread count.
+pub const MAX_THREADS: usize = 1024;
+
 /// The seed of trial `index` in a run seeded `seed`.
 pub fn trial_seed(seed: u64, index: usize) -> u64 {
     let mut sm = SplitMix64::new(seed ^ (index as u64).wrapping_mul(0xd1b5_4a32_d192_ed03));
@@ -159,6 +164,20 @@ where
         return Err(AdrcError::NonPositive {
             name: "trials",
             value: 0.0,
+        });
+    }
+    if trials > MAX_TRIALS {
+        return Err(AdrcError::OutOfRange {
+            name: "trials",
+            expected: format!("<= {MAX_TRIALS} per call"),
+            value: trials as f64,
+        });
+    }
+    if let Some(t) = threads.filter(|t| *t > MAX_THREADS) {
+        return Err(AdrcError::OutOfRange {
+            name: "threads",
+            expected: format!("<= {MAX_THREADS}"),
+            value: t as f64,
         });
     }
     let one = |i: usize| -> Result<TrialMetrics> {
