@@ -184,7 +184,8 @@ impl Controller {
                 &shaped,
                 &shaped_rate,
             ])
-            .all(|v| v.iter().all(|x| x.is_finite()))
+            // Finite and within the magnitudes a running controller can reach (1e12).
+            .all(|v| v.iter().all(|x| x.abs() <= crate::error::MAX_GAIN))
             && !t_last.is_infinite()
             && pending.is_finite()
             && pending >= 0.0;
@@ -194,7 +195,8 @@ impl Controller {
         if !state_ok || !counts_ok || status > f64::from(u32::MAX) || held > f64::from(u32::MAX) {
             return Err(AdrcError::OutOfRange {
                 name: "state",
-                expected: "finite state values and non-negative whole counters".into(),
+                expected: "state values within 1e12 in magnitude and non-negative whole counters"
+                    .into(),
                 value: f64::NAN,
             });
         }
