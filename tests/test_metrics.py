@@ -7,13 +7,9 @@ discretisation bounds of the sampled signals, derived next to each test.
 
 from __future__ import annotations
 
-import importlib
 import json
 import math
 import re
-import sys
-import types
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -21,15 +17,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq
 
-try:
-    metrics = importlib.import_module("mecanum_adrc.metrics")
-    exceptions = importlib.import_module("mecanum_adrc.exceptions")
-except ImportError:  # Rust extension not built yet: load the pure-Python modules by path
-    _pkg = types.ModuleType("_mecanum_adrc_pure")
-    _pkg.__path__ = [str(Path(__file__).resolve().parents[1] / "python" / "mecanum_adrc")]
-    sys.modules["_mecanum_adrc_pure"] = _pkg
-    metrics = importlib.import_module("_mecanum_adrc_pure.metrics")
-    exceptions = importlib.import_module("_mecanum_adrc_pure.exceptions")
+from mecanum_adrc import exceptions, metrics
 
 ShapeError = exceptions.ShapeError
 InvalidParameterError = exceptions.InvalidParameterError

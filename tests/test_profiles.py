@@ -9,26 +9,15 @@ relative 1e-16..1e-10 (or a few ulps) of the case boundaries.
 
 from __future__ import annotations
 
-import importlib
 import math
-import sys
-import types
-from pathlib import Path
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-try:
-    P = importlib.import_module("mecanum_adrc.profiles")
-    exceptions = importlib.import_module("mecanum_adrc.exceptions")
-except ImportError:  # Rust extension not built yet: load the pure-Python modules by path
-    _pkg = types.ModuleType("_mecanum_adrc_pure")
-    _pkg.__path__ = [str(Path(__file__).resolve().parents[1] / "python" / "mecanum_adrc")]
-    sys.modules["_mecanum_adrc_pure"] = _pkg
-    P = importlib.import_module("_mecanum_adrc_pure.profiles")
-    exceptions = importlib.import_module("_mecanum_adrc_pure.exceptions")
+from mecanum_adrc import exceptions
+from mecanum_adrc import profiles as P
 
 InvalidParameterError = exceptions.InvalidParameterError
 InvalidTypeError = exceptions.InvalidTypeError

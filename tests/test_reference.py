@@ -7,10 +7,7 @@ These tests need neither the compiled extension nor the Rust toolchain.
 
 from __future__ import annotations
 
-import importlib.util
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,15 +16,7 @@ import scipy.signal
 from hypothesis import given
 from hypothesis import strategies as st
 
-try:
-    from mecanum_adrc import reference as ref
-except ImportError:  # the package __init__ needs the not-yet-built extension
-    _path = Path(__file__).resolve().parents[1] / "python" / "mecanum_adrc" / "reference.py"
-    _spec = importlib.util.spec_from_file_location("_mecanum_adrc_reference", _path)
-    assert _spec is not None and _spec.loader is not None
-    ref = importlib.util.module_from_spec(_spec)
-    sys.modules[_spec.name] = ref
-    _spec.loader.exec_module(ref)
+from mecanum_adrc import reference as ref
 
 
 def finite(lo: float, hi: float) -> st.SearchStrategy[float]:
