@@ -419,30 +419,6 @@ impl Controller {
         &self.shaper
     }
 
-    /// [`Self::step`] that first checks that every input is finite.
-    ///
-    /// # Errors
-    /// [`AdrcError::NonFinite`] naming the first non-finite input; the state is left untouched.
-    pub fn step_checked(
-        &mut self,
-        y: &Vector3<f64>,
-        pos_ref: &Vector3<f64>,
-        vel_ref: &Vector3<f64>,
-        acc_ref: &Vector3<f64>,
-    ) -> Result<Vector3<f64>> {
-        for (name, v) in [
-            ("y", y),
-            ("pos_ref", pos_ref),
-            ("vel_ref", vel_ref),
-            ("acc_ref", acc_ref),
-        ] {
-            for x in v.iter() {
-                finite(name, *x)?;
-            }
-        }
-        Ok(self.step(y, pos_ref, vel_ref, acc_ref))
-    }
-
     /// [`Self::step_at`] (without timestamps) once per row of flat row-major `N x 3` slices;
     /// returns the forces, `N x 3` row-major. Rows beyond the shortest slice are ignored.
     ///
@@ -561,9 +537,12 @@ mod tests {
         assert!(Controller::new(Robot::paper(), Gains::paper(), opts).is_err());
         let mut c =
             Controller::new(Robot::paper(), Gains::paper(), ControllerOptions::default()).unwrap();
+        let mut strict = *c.policy();
+        strict.strict = true;
+        c.set_policy(strict).unwrap();
         let z = Vector3::zeros();
         let err = c
-            .step_checked(&Vector3::new(f64::NAN, 0.0, 0.0), &z, &z, &z)
+            .step_at(&Vector3::new(f64::NAN, 0.0, 0.0), &z, &z, &z, None)
             .unwrap_err();
         assert!(matches!(err, AdrcError::NonFinite { name: "y", .. }));
     }

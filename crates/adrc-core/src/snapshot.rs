@@ -8,7 +8,7 @@ use crate::controller::{Controller, ControllerOptions, Gains};
 use crate::error::{AdrcError, Result};
 use crate::faults::FaultPolicy;
 use crate::model::Robot;
-use crate::observer::{ObserverGains, ObserverKind};
+use crate::observer::ObserverKind;
 
 /// Version of the layout; bumped whenever it changes.
 pub const SNAPSHOT_VERSION: f64 = 2.0;
@@ -141,7 +141,6 @@ impl Controller {
         let (c1, c2, c3) = (rd.three(), rd.three(), rd.three());
         let (cutoff, k1, k2) = (rd.three(), rd.three(), rd.three());
         let gains = Gains::new(c1, c2, c3, cutoff, k1, k2)?;
-        debug_assert_eq!(gains.observer, ObserverGains::new(c1, c2, c3)?);
         let dt = rd.one();
         let observer = if flag("observer", rd.one())? {
             ObserverKind::Implicit

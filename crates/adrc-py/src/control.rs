@@ -6,8 +6,8 @@ use numpy::{PyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use crate::convert::{
-    array, array_n3, bool_arg, check_real_dtype, class_arg, per_axis_any, real, rows3, rows3_any,
-    scalar_or, str_arg, vec3_or, vec_n, vec_n_any, write3,
+    array, array_n3, bool_arg, check_real_dtype, class_arg, out3, per_axis_any, real, rows3,
+    rows3_any, scalar_or, str_arg, vec3_or, vec_n, vec_n_any, write3,
 };
 use crate::errors::core;
 use crate::types::{PyGains, PyRobot};
@@ -26,10 +26,6 @@ fn measurement(y: Option<&Bound<'_, PyAny>>) -> PyResult<Vector3<f64>> {
         Some(o) if o.is_none() => Ok(Vector3::repeat(f64::NAN)),
         Some(o) => Ok(Vector3::from(vec_n_any::<3>(o, "y")?)),
     }
-}
-
-fn check_out(out: &Bound<'_, PyAny>) -> PyResult<()> {
-    write3(out, "out", &[f64::NAN; 3]).map(|_| ())
 }
 
 fn from_state(py: Python<'_>, state: &Bound<'_, PyAny>) -> PyResult<Controller> {
@@ -300,7 +296,7 @@ impl PyController {
         acc_ref: Option<&Bound<'_, PyAny>>,
         t: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<()> {
-        check_out(out)?;
+        out3(out, "out")?; // before stepping: a bad `out` must not advance the state
         let tau = self.guarded(y, pos_ref, vel_ref, acc_ref, t)?;
         write3(out, "out", tau.as_slice())
     }

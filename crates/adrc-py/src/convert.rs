@@ -63,17 +63,6 @@ pub fn bool_arg(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<bool> {
         .map_err(|_| type_error(name, "True or False", type_name(obj)))
 }
 
-/// A whole-number argument (bool and float rejected).
-#[allow(dead_code)] // used by the plant bindings
-pub fn int_arg(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<i64> {
-    if obj.is_instance_of::<pyo3::types::PyBool>() || !obj.is_instance_of::<PyInt>() {
-        return Err(type_error(name, "an integer", type_name(obj)));
-    }
-    obj.extract::<i64>().map_err(|_| {
-        crate::errors::InvalidParameterError::new_err(format!("{name} is out of range"))
-    })
-}
-
 /// An instance of a class of this module, copied out (`None` or absent gives `None`).
 pub fn class_arg<T>(
     obj: Option<&Bound<'_, PyAny>>,
@@ -272,6 +261,19 @@ pub fn check_real_dtype(
 
 /// Writes three values into a preallocated writeable float64 array of shape (3,).
 pub fn write3(out: &Bound<'_, PyAny>, name: &'static str, v: &[f64]) -> PyResult<()> {
+    let arr = out3(out, name)?;
+    // SAFETY: as in `vec_n`: the GIL is held, no Python code runs during the write, and no
+    // other borrow of the array is held by this crate.
+    let data = unsafe { arr.as_slice_mut() }.map_err(|e| shape(name, "contiguous data", e))?;
+    data.copy_from_slice(v);
+    Ok(())
+}
+
+/// Checks that `out` is a contiguous, writeable float64 array of shape (3,), without writing.
+pub fn out3<'a, 'py>(
+    out: &'a Bound<'py, PyAny>,
+    name: &'static str,
+) -> PyResult<&'a Bound<'py, PyArray1<f64>>> {
     if let Ok(u) = out.cast::<PyUntypedArray>() {
         if u.ndim() != 1 || u.len() != 3 {
             return Err(shape(name, "shape (3,)", format!("shape {:?}", u.shape())));
@@ -280,9 +282,6 @@ pub fn write3(out: &Bound<'_, PyAny>, name: &'static str, v: &[f64]) -> PyResult
     let arr = out
         .cast::<PyArray1<f64>>()
         .map_err(|_| type_error(name, "a float64 numpy array of shape (3,)", type_name(out)))?;
-    if arr.len() != 3 {
-        return Err(shape(name, "shape (3,)", format!("shape ({},)", arr.len())));
-    }
     // SAFETY: reading the flags of a live array object (the GIL is held).
     let writeable =
         unsafe { (*arr.as_array_ptr()).flags & numpy::npyffi::NPY_ARRAY_WRITEABLE != 0 };
@@ -293,11 +292,7 @@ pub fn write3(out: &Bound<'_, PyAny>, name: &'static str, v: &[f64]) -> PyResult
             "a view that is not",
         ));
     }
-    // SAFETY: as in `vec_n`: the GIL is held, no Python code runs during the write, and no
-    // other borrow of the array is held by this crate.
-    let data = unsafe { arr.as_slice_mut() }.map_err(|e| shape(name, "contiguous data", e))?;
-    data.copy_from_slice(v);
-    Ok(())
+    Ok(arr)
 }
 
 /// A new 1-D float64 array.
