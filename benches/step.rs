@@ -2,7 +2,8 @@
 //!
 //! Seeded inputs (a fixed pseudo-random measurement stream), each component on its own, the full
 //! controller step in both observer forms, a closed-loop step, and a "floor": the same implicit
-//! controller step hand-written on plain `[f64; 3]` arrays, to show what nalgebra costs.
+//! controller step hand-written on plain `[f64; 3]` arrays in the unfolded form. The controller
+//! and closed-loop benches run twice: the AVX copy of the kernel and the portable one.
 
 use std::hint::black_box;
 
@@ -152,13 +153,17 @@ fn benches(c: &mut Criterion) {
             observer: kind,
             ..Default::default()
         };
-        let mut ctrl = Controller::new(robot, gains, opts).unwrap();
-        group.bench_function(kind.name(), |b| {
-            b.iter(|| {
-                k = (k + 1) & 4095;
-                black_box(ctrl.step(black_box(&ys[k]), &target, &z, &z))
-            })
-        });
+        for portable in [false, true] {
+            let mut ctrl = Controller::new(robot, gains, opts).unwrap();
+            ctrl.set_portable(portable);
+            let name = format!("{}{}", kind.name(), if portable { "_portable" } else { "" });
+            group.bench_function(name, |b| {
+                b.iter(|| {
+                    k = (k + 1) & 4095;
+                    black_box(ctrl.step(black_box(&ys[k]), &target, &z, &z))
+                })
+            });
+        }
     }
     let mut floor = Scalar::new(&robot, &gains, dt);
     let ys_arr: Vec<[f64; 3]> = ys.iter().map(|v| (*v).into()).collect();
@@ -181,17 +186,21 @@ fn benches(c: &mut Criterion) {
             disturbance: Disturbance::Constant(Vector3::new(2.0, 0.0, 0.0)),
             ..Default::default()
         };
-        let mut plant = PaperPlant::new(&robot, cfg, dt).unwrap();
-        let mut ctrl = Controller::new(robot, gains, ControllerOptions::default()).unwrap();
-        let mut step = 0usize;
-        group.bench_function(name, |b| {
-            b.iter(|| {
-                let tau = ctrl.step(&plant.pose(), &target, &z, &z);
-                plant.advance(step, &tau);
-                step += 1;
-                black_box(tau)
-            })
-        });
+        for portable in [false, true] {
+            let mut plant = PaperPlant::new(&robot, cfg.clone(), dt).unwrap();
+            let mut ctrl = Controller::new(robot, gains, ControllerOptions::default()).unwrap();
+            ctrl.set_portable(portable);
+            let mut step = 0usize;
+            let name = format!("{name}{}", if portable { "_portable" } else { "" });
+            group.bench_function(name, |b| {
+                b.iter(|| {
+                    let tau = ctrl.step(&plant.pose(), &target, &z, &z);
+                    plant.advance(step, &tau);
+                    step += 1;
+                    black_box(tau)
+                })
+            });
+        }
     }
     group.finish();
 }

@@ -4,6 +4,7 @@
 use nalgebra::Vector3;
 
 use crate::error::{positive, AdrcError, Result};
+use crate::kernel::flush;
 
 /// Coefficients of one discrete biquad `(b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -96,12 +97,13 @@ impl Butterworth3 {
         })
     }
 
-    /// One sample: returns the output for input `u` and advances the state.
+    /// One sample: returns the output for input `u` and advances the state (a state that decays
+    /// into subnormal numbers is flushed to zero).
     #[inline]
     pub fn step(&mut self, u: &Vector3<f64>) -> Vector3<f64> {
         let y = self.b0.component_mul(u) + self.z1;
-        self.z1 = self.b1.component_mul(u) - self.a1.component_mul(&y) + self.z2;
-        self.z2 = self.b2.component_mul(u) - self.a2.component_mul(&y);
+        self.z1 = (self.b1.component_mul(u) - self.a1.component_mul(&y) + self.z2).map(flush);
+        self.z2 = (self.b2.component_mul(u) - self.a2.component_mul(&y)).map(flush);
         y
     }
 

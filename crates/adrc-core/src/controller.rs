@@ -8,8 +8,9 @@ use crate::error::{
     each3, finite, non_negative, period, positive, within, AdrcError, Result, MAX_GAIN, MAX_SIGNAL,
 };
 use crate::faults::{self, status, FaultPolicy};
+use crate::kernel::{self, axes, lanes, Coeffs, Inputs, State};
 use crate::model::Robot;
-use crate::observer::{Observer, ObserverGains, ObserverKind};
+use crate::observer::{ObserverGains, ObserverKind};
 use crate::shaping::Shaper;
 
 /// Every gain of the scheme, per axis (x, y, theta).
@@ -142,15 +143,13 @@ pub struct Controller {
     pub(crate) gains: Gains,
     pub(crate) options: ControllerOptions,
     pub(crate) policy: FaultPolicy,
-    m: Vector3<f64>,
-    mu: Vector3<f64>,
-    m_c3: Vector3<f64>,
-    pub(crate) observer: Observer,
-    pub(crate) filter: Butterworth3,
+    /// Kernel constants of the nominal period.
+    pub(crate) coeffs: Coeffs,
+    /// Observer, filter and output state (see `kernel`).
+    pub(crate) state: State,
+    /// Run the AVX copy of the kernel.
+    simd: bool,
     pub(crate) shaper: Shaper,
-    pub(crate) tau_prev: Vector3<f64>,
-    pub(crate) gamma_hat: Vector3<f64>,
-    pub(crate) filter_output: Vector3<f64>,
     /// Time of the last accepted timestamped measurement (s); NaN: none since the reset.
     pub(crate) t_last: f64,
     /// Time accumulated over held steps without timestamps (s).
@@ -168,22 +167,17 @@ impl Controller {
     pub fn new(robot: Robot, gains: Gains, options: ControllerOptions) -> Result<Self> {
         let dt = period("dt", options.dt)?;
         let policy = FaultPolicy::for_period(dt);
-        let filter = Butterworth3::new(gains.cutoff.into(), dt)?;
+        let coeffs = Coeffs::new(&robot, &gains, dt, options.rejection)?;
         policy.validate(dt, gains.cutoff.max())?;
         Ok(Self {
             robot,
             gains,
             options,
             policy,
-            m: robot.inertia(),
-            mu: robot.friction(),
-            m_c3: robot.inertia().component_mul(&gains.observer.c3),
-            observer: Observer::new(&robot, gains.observer, dt, options.observer)?,
-            filter,
+            coeffs,
+            state: State::default(),
+            simd: kernel::simd_available(),
             shaper: Shaper::off(),
-            tau_prev: Vector3::zeros(),
-            gamma_hat: Vector3::zeros(),
-            filter_output: Vector3::zeros(),
             t_last: f64::NAN,
             pending: 0.0,
             status: 0,
@@ -195,12 +189,13 @@ impl Controller {
     /// Observer at `y0` (m, m, rad) moving at `v0` (m/s, m/s, rad/s), filter at rest, no previous
     /// force: the next `step` continues from there without a jump in the estimate.
     pub fn reset(&mut self, y0: &Vector3<f64>, v0: &Vector3<f64>) {
-        self.observer.reset(y0, v0);
-        self.filter.reset();
+        self.state = State {
+            x1: lanes(y0),
+            x2: lanes(v0),
+            ..State::default()
+        };
+        self.sync_prediction();
         self.shaper.set_state(Vector3::zeros(), Vector3::zeros());
-        self.tau_prev = Vector3::zeros();
-        self.gamma_hat = Vector3::zeros();
-        self.filter_output = Vector3::zeros();
         self.t_last = f64::NAN;
         self.pending = 0.0;
         self.status = 0;
@@ -212,9 +207,12 @@ impl Controller {
     /// when given), while the disturbance estimate, the filter and the last force are kept, so
     /// the output does not jump. Starts a new time base for timestamps.
     pub fn rebase(&mut self, y0: &Vector3<f64>, v0: Option<&Vector3<f64>>) {
-        let [_, x2, _, s] = self.observer.state();
-        let v = v0.copied().unwrap_or(x2);
-        self.observer.set_state([*y0, v, Vector3::zeros(), s]);
+        self.state.x1 = lanes(y0);
+        if let Some(v) = v0 {
+            self.state.x2 = lanes(v);
+        }
+        self.state.e = [0.0; kernel::LANES];
+        self.sync_prediction();
         self.t_last = f64::NAN;
         self.pending = 0.0;
         self.held = 0;
@@ -230,26 +228,30 @@ impl Controller {
     /// controller is left unchanged.
     pub fn set_gains(&mut self, gains: Gains) -> Result<()> {
         let dt = self.options.dt;
-        let mut observer = Observer::new(&self.robot, gains.observer, dt, self.options.observer)?;
-        let mut filter = Butterworth3::new(gains.cutoff.into(), dt)?;
+        let coeffs = Coeffs::new(&self.robot, &gains, dt, self.options.rejection)?;
         self.policy.validate(dt, gains.cutoff.max())?;
-        observer.set_state(self.observer.state());
-        let m_c3 = self.m.component_mul(&gains.observer.c3);
+        // The filter restarts at the steady state of output z: z1 = (1 - b0) z, z2 = (b2 - a2) z.
+        let mut settled = Butterworth3::new(gains.cutoff.into(), dt)?;
+        let m_c3 = coeffs.mc3;
         let z = Vector3::from_fn(|i, _| {
-            let z = self.gamma_hat[i] / m_c3[i];
+            let z = self.state.gamma[i] / m_c3[i];
             if m_c3[i] > 0.0 && z.is_finite() {
                 z
             } else {
                 0.0
             }
         });
-        filter.settle_at(&z);
+        settled.settle_at(&z);
+        let (z1, z2) = settled.state();
         self.gains = gains;
-        self.observer = observer;
-        self.filter = filter;
-        self.m_c3 = m_c3;
-        self.filter_output = z;
-        self.gamma_hat = m_c3.component_mul(&z);
+        self.coeffs = coeffs;
+        self.state.z1 = lanes(&z1);
+        self.state.z2 = lanes(&z2);
+        self.state.yf = lanes(&z);
+        for i in 0..3 {
+            self.state.gamma[i] = m_c3[i] * z[i];
+        }
+        self.sync_prediction();
         Ok(())
     }
 
@@ -299,7 +301,7 @@ impl Controller {
             .iter()
             .copied()
             .find(|x| x.is_nan() || x.abs() > MAX_SIGNAL);
-        let pred = self.observer.x1() + raw_dt * self.observer.x2();
+        let pred = self.position_estimate() + raw_dt * self.velocity_estimate();
         let jump = (y - pred).amax();
         let gated = bad.is_none() && jump > self.policy.innovation_gate;
         if bad.is_some() || gated {
@@ -327,7 +329,7 @@ impl Controller {
                 status::MEASUREMENT_INVALID
             };
             self.status = flag;
-            return Ok(self.tau_prev);
+            return Ok(self.last_force());
         }
         let dt = raw_dt.clamp(self.policy.dt_min, self.policy.dt_max);
         let clamped = if dt != raw_dt { status::DT_CLAMPED } else { 0 };
@@ -337,9 +339,42 @@ impl Controller {
         self.pending = 0.0;
         self.held = 0;
         self.status = clamped | recovering;
-        let s = self.observer.update_dt(y, &self.tau_prev, dt);
-        let z = self.filter.step_dt(&s, dt);
-        Ok(self.law(y, pos_ref, vel_ref, acc_ref, z))
+        if dt == self.options.dt {
+            return Ok(self.step(y, pos_ref, vel_ref, acc_ref));
+        }
+        // Another interval: its own constants (always valid: the policy keeps dt_max below
+        // Nyquist), the prediction over it, and afterwards the nominal prediction again.
+        let c = Coeffs::new(&self.robot, &self.gains, dt, self.options.rejection)
+            .unwrap_or(self.coeffs);
+        let implicit = self.options.observer == ObserverKind::Implicit;
+        self.state.pred = c.prediction(&self.state);
+        let inp = Inputs {
+            y,
+            p: pos_ref,
+            v: vel_ref,
+            a: acc_ref,
+        };
+        kernel::step(implicit, self.simd, &c, &mut self.state, &inp);
+        Ok(self.finish(true))
+    }
+
+    /// After the kernel: shaping, and the prediction recomputed when the output was changed
+    /// or the step used another interval.
+    #[inline]
+    fn finish(&mut self, recompute: bool) -> Vector3<f64> {
+        if self.shaper.is_on() {
+            let tau = self.shaper.apply(&axes(&self.state.tau), self.options.dt);
+            self.state.tau = lanes(&tau);
+            self.sync_prediction();
+        } else if recompute {
+            self.sync_prediction();
+        }
+        axes(&self.state.tau)
+    }
+
+    /// The implicit observer's prediction over the nominal period, from the state.
+    fn sync_prediction(&mut self) {
+        self.state.pred = self.coeffs.prediction(&self.state);
     }
 
     /// Status flags of the last [`Self::step_at`] (see [`crate::faults::status`]).
@@ -369,36 +404,15 @@ impl Controller {
         vel_ref: &Vector3<f64>,
         acc_ref: &Vector3<f64>,
     ) -> Vector3<f64> {
-        let s = self.observer.update(y, &self.tau_prev);
-        let z = self.filter.step(&s);
-        self.law(y, pos_ref, vel_ref, acc_ref, z)
-    }
-
-    /// The control law (eq. 17, corrected) on the filter output `z` of this step.
-    #[inline]
-    fn law(
-        &mut self,
-        y: &Vector3<f64>,
-        pos_ref: &Vector3<f64>,
-        vel_ref: &Vector3<f64>,
-        acc_ref: &Vector3<f64>,
-        z: Vector3<f64>,
-    ) -> Vector3<f64> {
-        self.filter_output = z;
-        self.gamma_hat = self.m_c3.component_mul(&z);
-        let x2 = self.observer.x2();
-        let e1 = y - pos_ref;
-        let e2 = x2 - vel_ref;
-        let v = acc_ref - self.gains.k1.component_mul(&e1) - self.gains.k2.component_mul(&e2);
-        let mut tau = self.mu.component_mul(&x2) + self.m.component_mul(&v);
-        if self.options.rejection {
-            tau -= self.gamma_hat;
-        }
-        if self.shaper.is_on() {
-            tau = self.shaper.apply(&tau, self.options.dt);
-        }
-        self.tau_prev = tau;
-        tau
+        let implicit = self.options.observer == ObserverKind::Implicit;
+        let inp = Inputs {
+            y,
+            p: pos_ref,
+            v: vel_ref,
+            a: acc_ref,
+        };
+        kernel::step(implicit, self.simd, &self.coeffs, &mut self.state, &inp);
+        self.finish(false)
     }
 
     /// Actuator-signal shaping: rate (N/s) and jerk (N/s²) limits on the output force, per
@@ -409,7 +423,7 @@ impl Controller {
     /// A limit that is NaN or not positive.
     pub fn set_shaping(&mut self, rate: [f64; 3], jerk: [f64; 3]) -> Result<()> {
         let mut s = Shaper::new(rate, jerk)?;
-        s.set_state(self.tau_prev, Vector3::zeros());
+        s.set_state(self.last_force(), Vector3::zeros());
         self.shaper = s;
         Ok(())
     }
@@ -446,7 +460,8 @@ impl Controller {
     /// anti-windup. Call it after `step` and before the next one.
     #[inline]
     pub fn set_applied_force(&mut self, tau: &Vector3<f64>) {
-        self.tau_prev = *tau;
+        self.state.tau = lanes(tau);
+        self.sync_prediction();
     }
 
     /// The robot model in use.
@@ -461,22 +476,47 @@ impl Controller {
     pub fn options(&self) -> &ControllerOptions {
         &self.options
     }
-    /// The observer (state and gains).
-    pub fn observer(&self) -> &Observer {
-        &self.observer
+    /// Observer position estimate xh1 (m, m, rad).
+    pub fn position_estimate(&self) -> Vector3<f64> {
+        axes(&self.state.x1)
+    }
+    /// Observer velocity estimate xh2 (m/s, m/s, rad/s).
+    pub fn velocity_estimate(&self) -> Vector3<f64> {
+        axes(&self.state.x2)
+    }
+    /// Observer innovation of the last step (m, m, rad; 0 inside the implicit sliding band).
+    pub fn innovation(&self) -> Vector3<f64> {
+        axes(&self.state.e)
+    }
+    /// Sign term of the last step, the filter input (dimensionless, in [-1, 1]).
+    pub fn sign_term(&self) -> Vector3<f64> {
+        axes(&self.state.s)
+    }
+    /// Butterworth state `(z1, z2)` (transposed direct form II).
+    pub fn filter_state(&self) -> (Vector3<f64>, Vector3<f64>) {
+        (axes(&self.state.z1), axes(&self.state.z2))
     }
     /// Disturbance estimate Gamma_hat of the last step (N, N, N m).
     pub fn disturbance(&self) -> Vector3<f64> {
-        self.gamma_hat
+        axes(&self.state.gamma)
     }
     /// Butterworth output of the last step (dimensionless).
     pub fn filter_output(&self) -> Vector3<f64> {
-        self.filter_output
+        axes(&self.state.yf)
+    }
+    /// Whether the step runs the kernel's AVX copy (x86-64 CPUs with AVX; same results).
+    pub fn uses_simd(&self) -> bool {
+        self.simd
+    }
+    /// Runs the portable copy of the kernel even on a CPU with AVX (for tests and benchmarks:
+    /// both copies give bit-identical results).
+    pub fn set_portable(&mut self, portable: bool) {
+        self.simd = !portable && kernel::simd_available();
     }
     /// Force the observer takes as applied over the current period (N, N, N m): the last `step`'s
     /// output, or what [`Self::set_applied_force`] set.
     pub fn last_force(&self) -> Vector3<f64> {
-        self.tau_prev
+        axes(&self.state.tau)
     }
 }
 

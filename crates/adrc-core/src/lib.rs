@@ -26,6 +26,7 @@ pub mod controller;
 pub mod error;
 pub mod faults;
 pub mod integrator;
+mod kernel;
 pub mod kinematics;
 pub mod model;
 pub mod montecarlo;

@@ -187,9 +187,9 @@ pub fn simulate_with<P: Plant>(
         push3(&mut out.tau, &tau);
         push3(&mut out.gamma, &plant.lumped_disturbance(k, &tau));
         push3(&mut out.gamma_hat, &ctrl.disturbance());
-        push3(&mut out.x1_hat, &ctrl.observer().x1());
-        push3(&mut out.x2_hat, &ctrl.observer().x2());
-        push3(&mut out.observer_input, &ctrl.observer().sign_term());
+        push3(&mut out.x1_hat, &ctrl.position_estimate());
+        push3(&mut out.x2_hat, &ctrl.velocity_estimate());
+        push3(&mut out.observer_input, &ctrl.sign_term());
         let applied = plant.advance(k, &tau);
         if anti_windup && applied != tau {
             ctrl.set_applied_force(&applied);

@@ -7,16 +7,21 @@ use nalgebra::Vector3;
 use crate::controller::{Controller, ControllerOptions, Gains};
 use crate::error::{AdrcError, Result};
 use crate::faults::FaultPolicy;
+use crate::kernel::{lanes, Lanes};
 use crate::model::Robot;
 use crate::observer::ObserverKind;
 
 /// Version of the layout; bumped whenever it changes.
-pub const SNAPSHOT_VERSION: f64 = 2.0;
+pub const SNAPSHOT_VERSION: f64 = 3.0;
 /// Number of values in a snapshot.
-pub const SNAPSHOT_LEN: usize = 1 + 9 + 18 + 3 + 4 + 12 + 6 + 9 + 5 + 12;
+pub const SNAPSHOT_LEN: usize = 1 + 9 + 18 + 3 + 4 + 15 + 6 + 9 + 5 + 12;
 
 fn push(out: &mut Vec<f64>, v: &Vector3<f64>) {
     out.extend_from_slice(v.as_slice());
+}
+
+fn push_lanes(out: &mut Vec<f64>, v: &Lanes) {
+    out.extend_from_slice(&v[..3]);
 }
 
 struct Reader<'a> {
@@ -92,15 +97,12 @@ impl Controller {
             p.dt_max,
             p.innovation_gate,
         ]);
-        for v in self.observer.state() {
-            push(&mut out, &v);
+        let st = &self.state;
+        for v in [
+            &st.x1, &st.x2, &st.e, &st.s, &st.pred, &st.z1, &st.z2, &st.tau, &st.gamma, &st.yf,
+        ] {
+            push_lanes(&mut out, v);
         }
-        let (z1, z2) = self.filter.state();
-        push(&mut out, &z1);
-        push(&mut out, &z2);
-        push(&mut out, &self.tau_prev);
-        push(&mut out, &self.gamma_hat);
-        push(&mut out, &self.filter_output);
         out.extend_from_slice(&[
             self.t_last,
             self.pending,
@@ -164,7 +166,7 @@ impl Controller {
             innovation_gate: rd.one(),
         };
         c.set_policy(policy)?;
-        let obs = [rd.v3(), rd.v3(), rd.v3(), rd.v3()];
+        let obs = [rd.v3(), rd.v3(), rd.v3(), rd.v3(), rd.v3()];
         let (z1, z2) = (rd.v3(), rd.v3());
         let (tau_prev, gamma_hat, filter_output) = (rd.v3(), rd.v3(), rd.v3());
         let (t_last, pending, status, held, faults) =
@@ -199,11 +201,17 @@ impl Controller {
                 value: f64::NAN,
             });
         }
-        c.observer.set_state(obs);
-        c.filter.set_state(z1, z2);
-        c.tau_prev = tau_prev;
-        c.gamma_hat = gamma_hat;
-        c.filter_output = filter_output;
+        let [x1, x2, e, s, pred] = obs;
+        c.state.x1 = lanes(&x1);
+        c.state.x2 = lanes(&x2);
+        c.state.e = lanes(&e);
+        c.state.s = lanes(&s);
+        c.state.pred = lanes(&pred);
+        c.state.z1 = lanes(&z1);
+        c.state.z2 = lanes(&z2);
+        c.state.tau = lanes(&tau_prev);
+        c.state.gamma = lanes(&gamma_hat);
+        c.state.yf = lanes(&filter_output);
         c.t_last = t_last;
         c.pending = pending;
         c.status = status as u32;

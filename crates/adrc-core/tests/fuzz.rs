@@ -162,11 +162,10 @@ fn gains_outputs(g: &Gains) -> Vec<f64> {
 }
 
 fn controller_outputs(c: &Controller) -> Vec<f64> {
-    let o = c.observer();
     flat(&[
-        o.x1(),
-        o.x2(),
-        o.sign_term(),
+        c.position_estimate(),
+        c.velocity_estimate(),
+        c.sign_term(),
         c.disturbance(),
         c.filter_output(),
         c.last_force(),

@@ -394,11 +394,11 @@ impl PyController {
     }
     #[getter]
     fn x1_hat<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        array(py, self.inner.observer().x1().as_slice())
+        array(py, self.inner.position_estimate().as_slice())
     }
     #[getter]
     fn x2_hat<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        array(py, self.inner.observer().x2().as_slice())
+        array(py, self.inner.velocity_estimate().as_slice())
     }
     #[getter]
     fn disturbance<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
@@ -406,7 +406,7 @@ impl PyController {
     }
     #[getter]
     fn observer_input<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        array(py, self.inner.observer().sign_term().as_slice())
+        array(py, self.inner.sign_term().as_slice())
     }
     #[getter]
     fn filter_output<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {

@@ -1,0 +1,482 @@
+//! The controller's fused per-period kernel: observer (either form), Butterworth filter and
+//! control law for the three axes at once, on four `f64` lanes (x, y, theta and a zero padding
+//! lane) in structure-of-arrays layout, branch-free, so that the compiler turns each line into
+//! one or two vector instructions.
+//!
+//! The equations are those of `docs/model.md` (sections 4.1, 5 and 6), with the per-period
+//! constants folded (section 8 of `docs/model.md` lists the folded form). The standalone
+//! [`crate::Observer`] and [`crate::Butterworth3`] implement the same steps in the unfolded
+//! form; `tests/invariants.rs` checks that both agree.
+//!
+//! On x86-64 CPUs with AVX the kernel runs in a copy compiled for AVX (selected once, when a
+//! controller is built). Rust does not contract `a * b + c` into fused multiply-adds, so both
+//! copies perform the same IEEE operations in the same order and give bit-identical results.
+
+use nalgebra::Vector3;
+
+use crate::butterworth::Biquad;
+use crate::controller::Gains;
+use crate::error::Result;
+use crate::model::Robot;
+
+/// Number of lanes: the three axes and one padding lane that stays at zero.
+pub(crate) const LANES: usize = 4;
+/// One value per lane.
+pub(crate) type Lanes = [f64; LANES];
+
+/// `v` as lanes, the padding lane zero.
+#[inline(always)]
+pub(crate) fn lanes(v: &Vector3<f64>) -> Lanes {
+    [v[0], v[1], v[2], 0.0]
+}
+
+/// The three axes of `l`.
+#[inline(always)]
+pub(crate) fn axes(l: &Lanes) -> Vector3<f64> {
+    Vector3::new(l[0], l[1], l[2])
+}
+
+/// The constants of one sample interval `dt`, per lane (padding lanes zero).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Coeffs {
+    pub dt: f64,
+    // Explicit observer (section 4.1, forward Euler).
+    c1: Lanes,
+    c2: Lanes,
+    c3: Lanes,
+    b: Lanes,
+    mu: Lanes,
+    // Implicit observer (backward Euler), folded: with g = 1 + (mu / M) dt,
+    // prediction = x1 + alpha x2 + beta tau, x2' = inv_g x2 + bx tau + ce e + cs s.
+    alpha: Lanes,
+    beta: Lanes,
+    inv_g: Lanes,
+    bx: Lanes,
+    ce: Lanes,
+    cs: Lanes,
+    h: Lanes,
+    inv_h: Lanes,
+    inv_a: Lanes,
+    // Butterworth biquads (transposed direct form II).
+    b0: Lanes,
+    b1: Lanes,
+    b2: Lanes,
+    a1: Lanes,
+    a2: Lanes,
+    // Law: tau = kappa x2 + M a + M K2 v - M K1 (y - p) - rej M C3 yf.
+    kappa: Lanes,
+    m: Lanes,
+    mk1: Lanes,
+    mk2: Lanes,
+    /// `M C3`: the disturbance estimate is `M C3 yf`.
+    pub mc3: Lanes,
+    /// `M C3` with rejection on, 0 with it off.
+    mc3r: Lanes,
+    // Next prediction expanded in the implicit step's (e, s):
+    // pred' = y + ak xb + beta f - bm z1 + pe (e / inv_a) + ps s.
+    ak: Lanes,
+    bm: Lanes,
+    pe: Lanes,
+    ps: Lanes,
+}
+
+impl Coeffs {
+    /// The constants for `robot` and `gains` at interval `dt` (s).
+    ///
+    /// # Errors
+    /// A cut-off at or above Nyquist at `dt`, as [`Biquad::butterworth`].
+    pub(crate) fn new(robot: &Robot, gains: &Gains, dt: f64, rejection: bool) -> Result<Self> {
+        let q = [
+            Biquad::butterworth(gains.cutoff[0], dt)?,
+            Biquad::butterworth(gains.cutoff[1], dt)?,
+            Biquad::butterworth(gains.cutoff[2], dt)?,
+        ];
+        let (m3, mu3) = (robot.inertia(), robot.friction());
+        let o = &gains.observer;
+        let lane = |f: &dyn Fn(usize) -> f64| -> Lanes { [f(0), f(1), f(2), 0.0] };
+        let m = lanes(&m3);
+        let mu = lanes(&mu3);
+        let b = lane(&|i| 1.0 / m3[i]);
+        let inv_g = lane(&|i| 1.0 / (1.0 + mu3[i] / m3[i] * dt));
+        // A C3 so small that h underflows (or 1/h overflows) acts as C3 = 0.
+        let h = lane(&|i| {
+            let h = o.c3[i] * dt * dt * inv_g[i];
+            if h > 0.0 && (1.0 / h).is_finite() {
+                h
+            } else {
+                0.0
+            }
+        });
+        let inv_h = lane(&|i| if h[i] > 0.0 { 1.0 / h[i] } else { 0.0 });
+        let inv_a = lane(&|i| 1.0 / (1.0 + o.c1[i] * dt + o.c2[i] * dt * dt * inv_g[i]));
+        let alpha = lane(&|i| dt * inv_g[i]);
+        let beta = lane(&|i| dt * dt * b[i] * inv_g[i]);
+        let ce = lane(&|i| dt * o.c2[i] * inv_g[i]);
+        let cs = lane(&|i| dt * o.c3[i] * inv_g[i]);
+        let kappa = lane(&|i| mu3[i] - m3[i] * gains.k2[i]);
+        let mc3 = lane(&|i| m3[i] * o.c3[i]);
+        let mc3r = if rejection { mc3 } else { [0.0; LANES] };
+        let b0 = lane(&|i| q[i].b0);
+        Ok(Self {
+            dt,
+            c1: lanes(&o.c1),
+            c2: lanes(&o.c2),
+            c3: lanes(&o.c3),
+            b,
+            mu,
+            alpha,
+            beta,
+            inv_g,
+            bx: lane(&|i| dt * b[i] * inv_g[i]),
+            ce,
+            cs,
+            h,
+            inv_h,
+            inv_a,
+            b0,
+            b1: lane(&|i| q[i].b1),
+            b2: lane(&|i| q[i].b2),
+            a1: lane(&|i| q[i].a1),
+            a2: lane(&|i| q[i].a2),
+            kappa,
+            m,
+            mk1: lane(&|i| m3[i] * gains.k1[i]),
+            mk2: lane(&|i| m3[i] * gains.k2[i]),
+            mc3,
+            mc3r,
+            ak: lane(&|i| alpha[i] + beta[i] * kappa[i]),
+            bm: lane(&|i| beta[i] * mc3r[i]),
+            pe: lane(&|i| (-1.0 + (alpha[i] + beta[i] * kappa[i]) * ce[i]) * inv_a[i]),
+            ps: lane(&|i| (alpha[i] + beta[i] * kappa[i]) * cs[i] - beta[i] * mc3r[i] * b0[i]),
+        })
+    }
+
+    /// The implicit observer's prediction of the next measurement, `x1 + alpha x2 + beta tau`.
+    #[inline]
+    pub(crate) fn prediction(&self, st: &State) -> Lanes {
+        let mut p = [0.0; LANES];
+        for (i, p) in p.iter_mut().enumerate() {
+            *p = st.x1[i] + self.alpha[i] * st.x2[i] + self.beta[i] * st.tau[i];
+        }
+        p
+    }
+}
+
+/// The controller's state, per lane.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct State {
+    /// Position estimate xh1 (m, m, rad).
+    pub x1: Lanes,
+    /// Velocity estimate xh2 (m/s, m/s, rad/s).
+    pub x2: Lanes,
+    /// Innovation of the last update (m, m, rad).
+    pub e: Lanes,
+    /// Sign term of the last update (the filter input).
+    pub s: Lanes,
+    /// Filter state (transposed direct form II).
+    pub z1: Lanes,
+    pub z2: Lanes,
+    /// Force applied over the current period (N, N, N m).
+    pub tau: Lanes,
+    /// Filter output of the last step.
+    pub yf: Lanes,
+    /// Disturbance estimate `M C3 yf` of the last step (N, N, N m).
+    pub gamma: Lanes,
+    /// Implicit observer: prediction of the next measurement over the nominal period.
+    pub pred: Lanes,
+}
+
+/// The inputs of one period: measured pose and reference position, velocity, acceleration.
+/// The kernel reads them into lanes itself, so that the loads happen in the (possibly AVX)
+/// kernel function.
+pub(crate) struct Inputs<'a> {
+    pub y: &'a Vector3<f64>,
+    pub p: &'a Vector3<f64>,
+    pub v: &'a Vector3<f64>,
+    pub a: &'a Vector3<f64>,
+}
+
+/// The reference of one period, per lane.
+struct Reference {
+    p: Lanes,
+    v: Lanes,
+    a: Lanes,
+}
+
+#[inline(always)]
+fn read(inp: &Inputs) -> (Lanes, Reference) {
+    let r = Reference {
+        p: lanes(inp.p),
+        v: lanes(inp.v),
+        a: lanes(inp.a),
+    };
+    (lanes(inp.y), r)
+}
+
+/// `x`, or 0 when `x` is subnormal: a filter left without input decays geometrically into
+/// subnormal numbers, on which arithmetic is one to two orders of magnitude slower.
+#[inline(always)]
+pub(crate) fn flush(x: f64) -> f64 {
+    select(x.abs() < f64::MIN_POSITIVE, 0.0, x)
+}
+
+#[inline(always)]
+fn select(c: bool, a: f64, b: f64) -> f64 {
+    if c {
+        a
+    } else {
+        b
+    }
+}
+
+/// Filter and law from the sign term `s` and the new velocity estimate, the implicit
+/// observer's `x1`, `e` already stored. Returns `(f, z1_old)` for the prediction.
+#[inline(always)]
+fn filter_and_law(c: &Coeffs, st: &mut State, y: &Lanes, r: &Reference, i: usize) -> (f64, f64) {
+    let s = st.s[i];
+    let z1 = st.z1[i];
+    let yf = c.b0[i] * s + z1;
+    st.z1[i] = flush(c.b1[i] * s - c.a1[i] * yf + st.z2[i]);
+    st.z2[i] = flush(c.b2[i] * s - c.a2[i] * yf);
+    let f = c.m[i] * r.a[i] + c.mk2[i] * r.v[i] - c.mk1[i] * (y[i] - r.p[i]);
+    st.tau[i] = c.kappa[i] * st.x2[i] + f - c.mc3r[i] * yf;
+    st.yf[i] = yf;
+    st.gamma[i] = c.mc3[i] * yf;
+    (f, z1)
+}
+
+/// One implicit period (section 4.1): the set-valued sign solved in closed form, then the
+/// filter and the law; `st.pred` must hold the prediction for this interval.
+#[inline(always)]
+fn implicit_body(c: &Coeffs, st: &mut State, inp: &Inputs) {
+    let (y, r) = read(inp);
+    let (y, r) = (&y, &r);
+    for i in 0..LANES {
+        let w = y[i] - st.pred[i];
+        // |w| <= h: inside the sliding band, e = 0 and s = w / h; outside, s = sign(w).
+        let outside = w.abs() > c.h[i];
+        let sg = 1f64.copysign(w);
+        let s = select(outside, sg, w * c.inv_h[i]);
+        let ee = select(outside, w - c.h[i] * sg, 0.0);
+        let e = ee * c.inv_a[i];
+        let xb = c.inv_g[i] * st.x2[i] + c.bx[i] * st.tau[i];
+        st.x2[i] = xb + c.ce[i] * e + c.cs[i] * s;
+        st.x1[i] = y[i] - e;
+        st.e[i] = e;
+        st.s[i] = s;
+        let (f, z1) = filter_and_law(c, st, y, r, i);
+        st.pred[i] =
+            y[i] + c.ak[i] * xb + c.beta[i] * f - c.bm[i] * z1 + c.pe[i] * ee + c.ps[i] * s;
+    }
+}
+
+/// One explicit period (section 4.1, forward Euler, `sign(0) = 0`), then the filter and law.
+#[inline(always)]
+fn explicit_body(c: &Coeffs, st: &mut State, inp: &Inputs) {
+    let (y, r) = read(inp);
+    let (y, r) = (&y, &r);
+    let dt = c.dt;
+    for i in 0..LANES {
+        let (x1, x2, e, s) = (st.x1[i], st.x2[i], st.e[i], st.s[i]);
+        let x1n = x1 + dt * (x2 + c.c1[i] * e);
+        let x2n = x2 + dt * (c.b[i] * (-c.mu[i] * x2 + st.tau[i]) + c.c2[i] * e + c.c3[i] * s);
+        let en = y[i] - x1n;
+        st.x1[i] = x1n;
+        st.x2[i] = x2n;
+        st.e[i] = en;
+        st.s[i] = select(en > 0.0, 1.0, 0.0) - select(en < 0.0, 1.0, 0.0);
+        filter_and_law(c, st, y, r, i);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn implicit_avx(c: &Coeffs, st: &mut State, inp: &Inputs) {
+    implicit_body(c, st, inp);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn explicit_avx(c: &Coeffs, st: &mut State, inp: &Inputs) {
+    explicit_body(c, st, inp);
+}
+
+/// Whether this CPU runs the AVX copy of the kernel.
+pub(crate) fn simd_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// One period of the kernel. `simd` must come from [`simd_available`].
+#[inline(always)]
+pub(crate) fn step(implicit: bool, simd: bool, c: &Coeffs, st: &mut State, inp: &Inputs) {
+    #[cfg(target_arch = "x86_64")]
+    if simd {
+        // SAFETY: `simd` is true only when the CPU reports AVX (`simd_available`), the one
+        // requirement of these functions; they are otherwise ordinary safe code.
+        unsafe {
+            if implicit {
+                implicit_avx(c, st, inp);
+            } else {
+                explicit_avx(c, st, inp);
+            }
+        }
+        return;
+    }
+    let _ = simd;
+    if implicit {
+        implicit_body(c, st, inp);
+    } else {
+        explicit_body(c, st, inp);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Butterworth3, Controller, ControllerOptions, Observer, ObserverKind, Rng, Robot};
+
+    fn noise(rng: &mut Rng, scale: f64) -> Vector3<f64> {
+        Vector3::from_fn(|_, _| scale * (rng.uniform() - 0.5))
+    }
+
+    fn controllers(kind: ObserverKind, rejection: bool) -> Controller {
+        let opts = ControllerOptions {
+            observer: kind,
+            rejection,
+            ..Default::default()
+        };
+        Controller::new(Robot::paper(), Gains::paper(), opts).unwrap()
+    }
+
+    /// The AVX and the portable copies perform the same operations: bit-identical outputs,
+    /// with timestamps (other intervals) and shaping in the mix.
+    #[test]
+    fn simd_and_portable_copies_agree_bit_for_bit() {
+        for kind in [ObserverKind::Implicit, ObserverKind::Explicit] {
+            let mut a = controllers(kind, true);
+            let mut b = a;
+            a.set_portable(false);
+            b.set_portable(true);
+            let mut rng = Rng::new(7);
+            let (mut t, z) = (0.0, Vector3::zeros());
+            for k in 0..20_000 {
+                if k == 10_000 {
+                    a.set_shaping([50.0; 3], [4000.0; 3]).unwrap();
+                    b.set_shaping([50.0; 3], [4000.0; 3]).unwrap();
+                }
+                let y = Vector3::new(0.1, -0.1, 0.02) * (k as f64 * 1e-4).min(1.0)
+                    + noise(&mut rng, 1e-4);
+                let p = noise(&mut rng, 1.0);
+                let (ta, tb) = if k % 3 == 0 {
+                    t += 1e-3 * (1.0 + 0.3 * (rng.uniform() - 0.5));
+                    (
+                        a.step_at(&y, &p, &z, &z, Some(t)).unwrap(),
+                        b.step_at(&y, &p, &z, &z, Some(t)).unwrap(),
+                    )
+                } else {
+                    (a.step(&y, &p, &z, &z), b.step(&y, &p, &z, &z))
+                };
+                let bits = |v: Vector3<f64>| v.map(f64::to_bits);
+                assert_eq!(bits(ta), bits(tb), "{kind:?} step {k}");
+            }
+            assert_eq!(a.state, b.state);
+        }
+    }
+
+    /// The folded kernel against the unfolded components: the standalone observer, the
+    /// standalone filter and the law of eq. 17 written out, over a noisy run in both forms.
+    #[test]
+    fn folded_kernel_matches_the_unfolded_components() {
+        let robot = Robot::paper();
+        let g = Gains::from_bandwidth([5.0, 4.0, 3.0], [1.0, 0.7, 0.5]).unwrap();
+        let (m, mu, dt) = (robot.inertia(), robot.friction(), 1e-3);
+        for kind in [ObserverKind::Implicit, ObserverKind::Explicit] {
+            for rejection in [true, false] {
+                let opts = ControllerOptions {
+                    observer: kind,
+                    rejection,
+                    dt,
+                };
+                let mut c = Controller::new(robot, g, opts).unwrap();
+                let mut obs = Observer::new(&robot, g.observer, dt, kind).unwrap();
+                let mut filt = Butterworth3::new(g.cutoff.into(), dt).unwrap();
+                let mut tau = Vector3::zeros();
+                let mut rng = Rng::new(11);
+                let mut worst: f64 = 0.0;
+                for k in 0..5000 {
+                    // A ramp with noise: the implicit observer both slides and leaves the band.
+                    let y = Vector3::new(-2e-5, 2e-5, 1e-5) * k as f64 + noise(&mut rng, 2e-6);
+                    let (p, v, a) = (
+                        noise(&mut rng, 0.2),
+                        noise(&mut rng, 0.1),
+                        noise(&mut rng, 0.1),
+                    );
+                    let s = obs.update(&y, &tau);
+                    let z = filt.step(&s);
+                    let x2 = obs.x2();
+                    let law = a - g.k1.component_mul(&(y - p)) - g.k2.component_mul(&(x2 - v));
+                    tau = mu.component_mul(&x2) + m.component_mul(&law);
+                    if rejection {
+                        tau -= m.component_mul(&g.observer.c3).component_mul(&z);
+                    }
+                    let got = c.step(&y, &p, &v, &a);
+                    let scale = 1.0 + tau.amax();
+                    worst = worst.max((got - tau).amax() / scale);
+                    tau = got; // both go on from the same force
+                }
+                assert!(worst < 1e-9, "{kind:?} rejection {rejection}: {worst:e}");
+            }
+        }
+    }
+
+    /// Without input the filter decays; it must end at exact zeros, never in subnormals.
+    #[test]
+    fn decayed_state_is_flushed_not_subnormal() {
+        let mut c = controllers(ObserverKind::Implicit, true);
+        let z = Vector3::zeros();
+        c.step(&Vector3::new(1e-3, -1e-3, 1e-4), &z, &z, &z);
+        for _ in 0..200_000 {
+            c.step(&z, &z, &z, &z);
+        }
+        let st = c.state;
+        for v in [
+            st.x1, st.x2, st.e, st.s, st.z1, st.z2, st.tau, st.yf, st.gamma, st.pred,
+        ] {
+            for x in v {
+                assert!(
+                    x == 0.0 || x.abs() >= f64::MIN_POSITIVE,
+                    "subnormal {x:e} in {st:?}"
+                );
+            }
+        }
+        let mut f = Butterworth3::new([17.5, 25.0, 20.0], 1e-3).unwrap();
+        f.step(&Vector3::repeat(1.0));
+        for _ in 0..200_000 {
+            f.step(&Vector3::zeros());
+        }
+        assert_eq!(f.state(), (Vector3::zeros(), Vector3::zeros()));
+    }
+
+    /// The prediction carried from step to step equals the one computed from the state.
+    #[test]
+    fn carried_prediction_matches_the_state() {
+        let mut c = controllers(ObserverKind::Implicit, true);
+        let mut rng = Rng::new(3);
+        let z = Vector3::zeros();
+        for _ in 0..2000 {
+            c.step(&noise(&mut rng, 1e-3), &noise(&mut rng, 0.5), &z, &z);
+            let fresh = c.coeffs.prediction(&c.state);
+            for (i, f) in fresh.iter().enumerate().take(3) {
+                let tol = 1e-15 * (1.0 + f.abs() + c.state.x1[i].abs());
+                assert!((c.state.pred[i] - f).abs() <= tol);
+            }
+        }
+    }
+}
