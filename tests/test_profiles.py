@@ -352,6 +352,163 @@ def test_trapezoid_jerk_is_zero_and_cubic_jerk_constant():
 
 
 # --------------------------------------------------------------------------------------------
+# Evaluation paths: sorted grids (segments as runs), any order (gathered by segment), scalars
+# --------------------------------------------------------------------------------------------
+
+
+def direct_piecewise(t, durations, jerks, accel0=None):
+    """Direct per-segment evaluation of a rest-to-rest piecewise polynomial.
+
+    Segment k lasts ``durations[k]``; on it the jerk is ``jerks[k]`` (or, with ``accel0``, the
+    acceleration is the constant ``accel0[k]`` and the jerk zero). The state at each segment
+    start is propagated forward by exact integration of the polynomial; a sample belongs to the
+    last segment whose start is ``<= t`` (right-continuous), ``t = T`` to the last segment.
+    """
+    starts = np.concatenate([[0.0], np.cumsum(durations)[:-1]])
+    n = len(durations)
+    k = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, n - 1)
+    p0, v0, a0 = np.zeros(n), np.zeros(n), np.zeros(n)
+    J = np.asarray(jerks, float) if accel0 is None else np.zeros(n)
+    A = np.zeros(n) if accel0 is None else np.asarray(accel0, float)
+    for i in range(1, n):
+        d, a_in = durations[i - 1], a0[i - 1] + A[i - 1]
+        p0[i] = p0[i - 1] + v0[i - 1] * d + a_in * d * d / 2 + J[i - 1] * d**3 / 6
+        v0[i] = v0[i - 1] + a_in * d + J[i - 1] * d * d / 2
+        a0[i] = a0[i - 1] + J[i - 1] * d if accel0 is None else 0.0
+    tau = t - starts[k]
+    a_k = a0[k] + A[k]
+    pos = p0[k] + v0[k] * tau + a_k * tau**2 / 2 + J[k] * tau**3 / 6
+    vel = v0[k] + a_k * tau + J[k] * tau**2 / 2
+    acc = a_k + J[k] * tau
+    return pos, vel, acc, J[k]
+
+
+PIECEWISE_SCALINGS = [
+    P.TrapezoidalScaling(0.5, 1.0),  # cruise
+    P.TrapezoidalScaling(4.0, 1.0),  # triangular
+    P.TrapezoidalScaling.from_duration(3.0, accel_fraction=0.2),
+    P.JerkLimitedScaling(0.5, 1.0, 4.0),  # every segment
+    P.JerkLimitedScaling(0.25, 1.0, 1.0),  # no constant acceleration
+    P.JerkLimitedScaling(10.0, 1.0, 10.0),  # no cruise
+    P.JerkLimitedScaling(10.0, 10.0, 1.0),  # neither
+]
+
+
+def _times_with_switches(sc, n, seed):
+    """Sorted random times on [0, 1.3 T], plus 0, every switch time and T itself."""
+    rng = np.random.default_rng(seed)
+    if isinstance(sc, P.JerkLimitedScaling):
+        tj, tc, tv = sc.times.jerk_time, sc.times.const_accel_time, sc.times.cruise_time
+        switches = np.cumsum([tj, tc, tj, tv, tj, tc])
+    elif isinstance(sc, P.TrapezoidalScaling):
+        switches = np.array([sc.accel_time, sc.duration - sc.accel_time])
+    else:
+        switches = np.array([])
+    T = sc.duration
+    return np.sort(np.concatenate([rng.uniform(0, 1.3 * T, n), switches, [0.0, T]]))
+
+
+@pytest.mark.parametrize("sc", PIECEWISE_SCALINGS, ids=repr)
+def test_piecewise_scaling_matches_direct_segment_evaluation(sc):
+    t = _times_with_switches(sc, 5000, 3)
+    T = sc.duration
+    if isinstance(sc, P.JerkLimitedScaling):
+        jt = sc.times
+        tj, tc, tv, j = jt.jerk_time, jt.const_accel_time, jt.cruise_time, sc._j
+        expected = direct_piecewise(
+            np.minimum(t, T), [tj, tc, tj, tv, tj, tc, tj], [j, 0, -j, 0, -j, 0, j]
+        )
+        scale = (1.0, jt.peak_velocity, jt.peak_acceleration, j)
+    else:
+        ta, a = sc.accel_time, sc.acceleration
+        expected = direct_piecewise(
+            np.minimum(t, T), [ta, T - 2 * ta, ta], None, accel0=[a, 0.0, -a]
+        )
+        scale = (1.0, sc.peak_velocity, a, 1.0)
+    inside = t <= T
+    held = (1.0, 0.0, 0.0, 0.0)
+    for got, want, x_scale, x_held in zip(sc(t), expected, scale, held, strict=True):
+        np.testing.assert_allclose(
+            got[inside], np.broadcast_to(want, t.shape)[inside], rtol=0, atol=1e-12 * x_scale
+        )
+        np.testing.assert_array_equal(got[~inside], x_held)
+
+
+@pytest.mark.parametrize(
+    "sc",
+    PIECEWISE_SCALINGS + [P.CubicScaling(1.7), P.QuinticScaling(0.6), P.StepScaling()],
+    ids=repr,
+)
+def test_scaling_same_values_sorted_shuffled_scalar_and_2d(sc):
+    t = _times_with_switches(sc, 400, 5) if sc.duration > 0 else np.linspace(0, 1, 50)
+    ref = sc(t)  # sorted: segments as runs, held tail filled
+    perm = np.random.default_rng(1).permutation(t.size)
+    shuffled = sc(t[perm])  # any order: coefficients gathered by segment index
+    square = sc(t[: 20 * (t.size // 20)].reshape(20, -1))
+    for k in range(4):
+        np.testing.assert_array_equal(shuffled[k], ref[k][perm])
+        np.testing.assert_array_equal(square[k].ravel(), ref[k][: square[k].size])
+        np.testing.assert_array_equal([float(sc(x)[k]) for x in t[::17]], ref[k][::17])
+    # evaluate (the raw formulas) agrees on the motion interval
+    inside = t <= sc.duration
+    for raw, x in zip(sc.evaluate(t[inside]), ref, strict=True):
+        np.testing.assert_array_equal(np.broadcast_to(raw, x[inside].shape), x[inside])
+    assert (ref.s >= 0).all() and (ref.s <= 1).all()
+
+
+@pytest.mark.parametrize(
+    ("kind", "opts"),
+    [
+        ("step", {}),
+        ("trapezoid", dict(v_max=0.7, a_max=1.3)),
+        ("cubic", dict(duration=1.1)),
+        ("quintic", dict(duration=1.1)),
+        ("jerk_limited", dict(v_max=0.7, a_max=1.3, j_max=5.0)),
+    ],
+)
+def test_profile_goal_exact_on_inexact_axes_and_same_values_on_every_path(kind, opts):
+    # 0.7 + (0.1 - 0.7) = 0.09999999999999998 and -0.0: start + delta is not the goal
+    start, goal = [0.7, 0.3, 0.0], [0.1, -0.3, -0.0]
+    assert 0.7 + (0.1 - 0.7) != 0.1
+    p = P.make(kind, start, goal, **opts)
+    T = p.duration
+    t = np.concatenate([np.linspace(0.0, T, 301), T + np.array([1e-9, 0.5, np.inf])])
+    r = p.sample(t)
+    held = t >= T
+    assert held.sum() >= 4
+    for x in r.position[held]:
+        assert x.tolist() == goal and np.signbit(x[2])
+    np.testing.assert_array_equal(r.position[0], goal if kind == "step" else start)
+    for x in r[2:]:
+        np.testing.assert_array_equal(x[t > T], 0.0)
+    perm = np.random.default_rng(2).permutation(t.size)
+    shuffled = p.sample(t[perm])
+    for k in range(1, 5):
+        np.testing.assert_array_equal(shuffled[k], r[k][perm])
+        np.testing.assert_array_equal(np.array([p.sample(x)[k] for x in t[::29]]), r[k][::29])
+        assert r[k].flags.c_contiguous and shuffled[k].flags.c_contiguous
+
+
+def test_subclass_overriding_evaluate_and_custom_overshoot():
+    class Faster(P.CubicScaling):
+        """The cubic, time-compressed by 2 (a user override of the raw formulas)."""
+
+        def evaluate(self, t):
+            s = P.CubicScaling(self.duration / 2)(t)
+            return s.s, s.ds, s.d2s, s.d3s
+
+    p = P.from_scaling(ORIGIN, [2.0, 0.0, 0.0], Faster(2.0))
+    t = np.linspace(0, 2.0, 9)
+    np.testing.assert_allclose(
+        p.sample(t).position[:, 0], 2 * P.CubicScaling(1.0)(t).s, rtol=0, atol=1e-15
+    )
+    # a custom s that exceeds 1 holds the goal exactly where s >= 1
+    p = P.from_scaling(ORIGIN, [0.7, 0.0, 0.0], lambda t: (1.25 * t, 1.25, 0.0, 0.0), duration=0.8)
+    r = p.sample(np.array([0.4, 0.8, 0.9]))
+    assert r.position[:, 0].tolist() == [0.7 * 0.5, 0.7, 0.7]
+
+
+# --------------------------------------------------------------------------------------------
 # Straight line, synchronization, limits (hypothesis)
 # --------------------------------------------------------------------------------------------
 

@@ -167,14 +167,29 @@ def _as_float(value: Any, name: str, what: str) -> float:
     return float(arr)
 
 
+_TIMES = "a real number or an array of real numbers (s)"
+
+
 def _as_times(t: Any, name: str = "t") -> np.ndarray:
     """Float array of times; raise unless every entry is >= 0 (``+inf`` allowed)."""
-    arr = _as_real(t, name, "a real number or an array of real numbers (s)")
+    arr = _as_real(t, name, _TIMES)
     if not np.all(arr >= 0.0):  # also False for NaN: one pass in the common case
         if np.isnan(arr).any():
             raise InvalidParameterError(f"{name} must not be NaN (expected times >= 0 s)")
         raise InvalidParameterError(f"{name} must be >= 0 s, got minimum {float(arr.min())!r}")
     return arr
+
+
+def _as_times_ordered(t: Any, name: str = "t") -> tuple[np.ndarray, bool]:
+    """:func:`_as_times`, and whether the times are 1-D and non-decreasing (a grid).
+
+    For a grid one pass checks both: non-decreasing from ``t[0] >= 0`` leaves no negative or
+    NaN entry (comparisons with NaN are false).
+    """
+    arr = _as_real(t, name, _TIMES)
+    if arr.ndim == 1 and arr.size > 0 and arr[0] >= 0.0 and np.all(arr[1:] >= arr[:-1]):
+        return arr, True
+    return _as_times(arr, name), False
 
 
 def _as_pose(value: Any, name: str) -> np.ndarray:
@@ -270,33 +285,90 @@ class _Pieces(NamedTuple):
     c3: np.ndarray
 
 
+def _taylor_into(t: np.ndarray, coef: tuple[np.ndarray, ...], top: Any, out: np.ndarray) -> None:
+    """Evaluate the cubic Taylor form with per-sample coefficients, in place, into ``out``.
+
+    ``coef = (anchor, c0, c1, c2, c3)``, one entry per sample (shaped like ``out[0]``), or
+    ``(anchor, c0, c1, c2)`` if ``c3`` is zero everywhere (a piecewise quadratic). With
+    ``tau = t - anchor``, ``out[0..3]`` receive ``x = c0 + c1 tau + c2 tau^2/2 + c3 tau^3/6``
+    clipped to ``[0, top]`` and its three derivatives, in Horner form:
+    ``x3 = c3``, ``x2 = c2 + tau c3``, ``x1 = c1 + tau (c2 + tau c3/2)``,
+    ``x0 = c0 + tau (c1 + tau (c2/2 + tau c3/6))``. The coefficient arrays are overwritten.
+    """
+    anchor, c0, c1, c2 = coef[:4]
+    tau = np.subtract(t, anchor, out=anchor)
+    if len(coef) == 4:  # c3 = 0
+        out[3] = 0.0
+        out[2] = c2
+        np.multiply(tau, c2, out=out[1])
+        np.add(out[1], c1, out=out[1])  # x1 = c1 + tau c2
+        w = np.multiply(c2, 0.5, out=c2)  # c2/2
+    else:
+        c3 = coef[4]
+        w = np.multiply(tau, c3)
+        np.add(c2, w, out=out[2])  # x2 = c2 + tau c3
+        np.multiply(w, 0.5, out=w)
+        np.add(w, c2, out=w)
+        np.multiply(w, tau, out=w)
+        np.add(w, c1, out=out[1])  # x1 = c1 + tau (c2 + tau c3/2)
+        np.divide(c3, 6.0, out=w)
+        np.multiply(w, tau, out=w)
+        np.multiply(c2, 0.5, out=c2)
+        np.add(w, c2, out=w)  # c2/2 + tau c3/6
+        out[3] = c3
+    np.multiply(w, tau, out=w)
+    np.add(w, c1, out=w)
+    np.multiply(w, tau, out=w)
+    np.add(w, c0, out=w)  # x0 = c0 + tau (c1 + tau w)
+    np.minimum(w, top, out=w)
+    np.maximum(w, 0.0, out=out[0])
+
+
+def _pieces_coef(t: np.ndarray, pc: _Pieces, ordered: bool) -> tuple[np.ndarray, ...]:
+    """Per-sample ``(anchor, c0, c1, c2, c3)`` of 1-D tables: each sample's segment entries
+    (``c3`` left out if it is zero everywhere; see :func:`_taylor_into`).
+
+    Segment ``k`` of a sample is the number of breakpoints ``<= t``. For ``ordered`` (1-D,
+    non-decreasing) times the samples of a segment form a run, segment ``k`` starting at the
+    first sample ``>= breaks[k-1]``: the entries are repeated by run length. Otherwise they are
+    gathered by the segment index. Either way one pass per table.
+    """
+    tables = pc[1:] if pc.c3.any() else pc[1:5]  # without c3 if it is zero (quadratic)
+    if ordered:
+        starts = [0, *np.searchsorted(t, pc.breaks, side="left").tolist(), t.size]
+        runs = [b - a for a, b in zip(starts[:-1], starts[1:], strict=True)]
+        return tuple(np.repeat(c, runs) for c in tables)
+    k = np.searchsorted(pc.breaks, t.ravel(), side="right")
+    return tuple(np.take(c, k).reshape(t.shape) for c in tables)
+
+
+def _pieces_into(t: np.ndarray, pc: _Pieces, out: np.ndarray, ordered: bool) -> None:
+    """A scaling (value clipped to ``[0, 1]``) from 1-D tables, into ``out`` (4, ...)."""
+    _taylor_into(t, _pieces_coef(t, pc, ordered), 1.0, out)
+
+
 def _pieces_eval(t: np.ndarray, pc: _Pieces, top: Any) -> tuple[Any, Any, Any, Any]:
     """Value and three derivatives at ``t`` (inside ``[0, T]``); the value is clipped to
-    ``[0, top]``. Vectorized over samples and over batched tables."""
-    # segment index: number of breakpoints <= t (a loop over the few breakpoints, vectorized
-    # over the samples; cheaper than searchsorted for so few breakpoints)
-    k = np.zeros(np.broadcast_shapes(t.shape, pc.breaks.shape[:-1]), dtype=np.int8)
-    for i in range(pc.breaks.shape[-1]):
-        k += t >= pc.breaks[..., i]
-    if pc.breaks.ndim == 1:
-
-        def take(c: np.ndarray) -> np.ndarray:
-            return np.take(c, k)
-
+    ``[0, top]``. Vectorized over samples and over batched tables (leading axes of the tables
+    broadcast against ``t``)."""
+    if pc.breaks.ndim == 1:  # flat, so that the rows are arrays also for a scalar t
+        flat = t.reshape(-1)
+        out = np.empty((4, flat.size))
+        _taylor_into(flat, _pieces_coef(flat, pc, False), top, out)
+        out = out.reshape((4,) + t.shape)
     else:  # batched tables: gather along the last axis, broadcasting the leading ones
+        shape = np.broadcast_shapes(t.shape, pc.breaks.shape[:-1])
+        k = np.zeros(shape, dtype=np.intp)
+        for i in range(pc.breaks.shape[-1]):
+            k += t >= pc.breaks[..., i]
         lead = (1,) * (k.ndim - (pc.anchor.ndim - 1))
         kk = k[..., None]
-
-        def take(c: np.ndarray) -> np.ndarray:
-            return np.take_along_axis(c.reshape(lead + c.shape), kk, axis=-1)[..., 0]
-
-    tau = t - take(pc.anchor)
-    c0, c1, c2, c3 = take(pc.c0), take(pc.c1), take(pc.c2), take(pc.c3)
-    x3 = c3
-    x2 = c2 + tau * c3
-    x1 = c1 + tau * (c2 + 0.5 * tau * c3)
-    x0 = c0 + tau * (c1 + tau * (0.5 * c2 + tau * (c3 / 6.0)))
-    return np.clip(x0, 0.0, top), x1, x2, x3
+        coef = tuple(
+            np.take_along_axis(c.reshape(lead + c.shape), kk, axis=-1)[..., 0] for c in pc[1:]
+        )
+        out = np.empty((4,) + shape)
+        _taylor_into(t, coef, top, out)
+    return out[0, ...], out[1, ...], out[2, ...], out[3, ...]
 
 
 # --------------------------------------------------------------------------------------------
@@ -329,6 +401,9 @@ class TimeScaling(abc.ABC):
     >>> float(Sine(2.0)(1.0).s)
     0.5
     """
+
+    #: True if :meth:`_sample` gives ``0 <= s <= 1``, so ``s = 1`` exactly where the goal is held.
+    _unit_s = False
 
     @property
     @abc.abstractmethod
@@ -389,7 +464,63 @@ class TimeScaling(abc.ABC):
         return f"{type(self).__name__}(duration={self.duration!r})"
 
 
-class StepScaling(TimeScaling):
+class _ClosedForm(TimeScaling):
+    """Base of the built-in scalings: the formulas are written in place into one block.
+
+    Subclasses implement :meth:`_evaluate_into`. For sorted 1-D times (a grid) the formulas are
+    evaluated on the motion ``t <= T`` only and the held tail is filled; otherwise at
+    ``min(t, T)``, then the held samples are overwritten. ``s`` is in ``[0, 1]``, and exactly 1
+    where the goal is held (the pose reference relies on it).
+    """
+
+    _unit_s = True
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        if "evaluate" in vars(cls) and "_evaluate_into" not in vars(cls):
+            cls._unit_s = False  # a user subclass overriding evaluate: the generic path
+
+    @abc.abstractmethod
+    def _evaluate_into(self, t: np.ndarray, out: np.ndarray, ordered: bool) -> None:
+        """Write ``s, ds, d2s, d3s`` (1, 1/s, 1/s^2, 1/s^3) at ``t`` into ``out[0..3]``.
+
+        ``t`` is a float array with ``0 <= t <= duration`` (s), ``out`` has shape
+        ``(4,) + t.shape``; ``ordered`` tells that ``t`` is 1-D and non-decreasing.
+        """
+
+    def _evaluate(self, t: Any) -> tuple[Any, Any, Any, Any]:
+        tt = np.asarray(t, dtype=np.float64)
+        out = np.empty((4,) + tt.shape)
+        self._evaluate_into(tt.reshape(-1), out.reshape(4, -1), False)  # rows are arrays
+        return out[0, ...], out[1, ...], out[2, ...], out[3, ...]
+
+    def _rows(self, t: np.ndarray, ordered: bool) -> np.ndarray:
+        """``s, ds, d2s, d3s`` at validated times ``t`` with the end-of-motion policy, as the
+        rows of one array of shape ``(4,) + t.shape``; ``ordered``: ``t`` is 1-D and
+        non-decreasing."""
+        T = self.duration
+        out = np.empty((4,) + t.shape)
+        if ordered:  # the motion t[:n] <= T, then the goal held
+            n = int(np.searchsorted(t, T, side="right"))
+            self._evaluate_into(t[:n], out[:, :n], True)
+            out[0, n:] = 1.0
+            out[1:, n:] = 0.0
+        else:  # any shape and order (a scalar as one sample: rows must be arrays)
+            self._evaluate_into(np.minimum(t, T).reshape(-1), out.reshape(4, -1), False)
+            after = t > T
+            if after.any():
+                np.copyto(out[0, ...], 1.0, where=after)
+                np.copyto(out[1:], 0.0, where=after)
+        return out
+
+    def _sample(self, t: np.ndarray) -> ScalingSample:
+        if not self._unit_s:
+            return super()._sample(t)
+        rows = self._rows(t, t.ndim == 1 and bool(np.all(t[1:] >= t[:-1])))
+        return ScalingSample(rows[0, ...], rows[1, ...], rows[2, ...], rows[3, ...])
+
+
+class StepScaling(_ClosedForm):
     """Step: ``s(t) = 1`` for every ``t >= 0``; duration 0 s.
 
     The derivatives are returned as zero. The true derivatives of a step are Dirac impulses at
@@ -403,15 +534,17 @@ class StepScaling(TimeScaling):
 
     def evaluate(self, t: np.ndarray) -> tuple[Any, Any, Any, Any]:
         """``(1, 0, 0, 0)`` for every ``t``."""
-        one = np.ones_like(t)
-        zero = np.zeros_like(t)
-        return one, zero, zero, zero
+        return self._evaluate(t)
+
+    def _evaluate_into(self, t: np.ndarray, out: np.ndarray, ordered: bool) -> None:
+        out[0] = 1.0
+        out[1:] = 0.0
 
     def __repr__(self) -> str:
         return "StepScaling()"
 
 
-class TrapezoidalScaling(TimeScaling):
+class TrapezoidalScaling(_ClosedForm):
     """Trapezoidal velocity: accelerate at ``a``, cruise at ``v``, decelerate at ``a``.
 
     With ``T_a = v / a`` and ``T`` the duration (unit distance, ``s`` goes 0 to 1):
@@ -585,7 +718,10 @@ class TrapezoidalScaling(TimeScaling):
 
     def evaluate(self, t: np.ndarray) -> tuple[Any, Any, Any, Any]:
         """Piecewise formulas above; the ramp down is expanded about ``T`` (exact end state)."""
-        return _pieces_eval(t, self._pieces, 1.0)
+        return self._evaluate(t)
+
+    def _evaluate_into(self, t: np.ndarray, out: np.ndarray, ordered: bool) -> None:
+        _pieces_into(t, self._pieces, out, ordered)
 
     def __repr__(self) -> str:
         return (
@@ -594,7 +730,7 @@ class TrapezoidalScaling(TimeScaling):
         )
 
 
-class CubicScaling(TimeScaling):
+class CubicScaling(_ClosedForm):
     """Cubic polynomial ``s = 3u^2 - 2u^3``, ``u = t/T`` (the paper's "S-curve", eq. 10).
 
     ``ds = 6u(1-u)/T``, ``d2s = (6 - 12u)/T^2``, ``d3s = -12/T^3``. The velocity is zero at both
@@ -624,17 +760,27 @@ class CubicScaling(TimeScaling):
 
     def evaluate(self, t: np.ndarray) -> tuple[Any, Any, Any, Any]:
         """The cubic and its derivatives."""
+        return self._evaluate(t)
+
+    def _evaluate_into(self, t: np.ndarray, out: np.ndarray, ordered: bool) -> None:
+        # in place, scratch in the rows not yet written: u in out[3], then the formulas
         T = self._T
-        u = t / T
-        return (
-            u * u * (3.0 - 2.0 * u),
-            6.0 * u * (1.0 - u) / T,
-            (6.0 - 12.0 * u) / (T * T),
-            -12.0 / (T * T * T),
-        )
+        s, ds, d2s, u = out
+        np.divide(t, T, out=u)
+        np.multiply(u, -2.0, out=ds)  # s = u^2 (3 - 2u)
+        np.add(ds, 3.0, out=ds)
+        np.multiply(u, u, out=s)
+        np.multiply(s, ds, out=s)
+        np.minimum(s, 1.0, out=s)  # no rounding above 1 (the goal is exactly s = 1)
+        np.subtract(1.0, u, out=d2s)  # ds = 6u (1 - u) / T
+        np.multiply(u, 6.0 / T, out=ds)
+        np.multiply(ds, d2s, out=ds)
+        np.multiply(u, -12.0 / (T * T), out=d2s)  # d2s = (6 - 12u) / T^2
+        np.add(d2s, 6.0 / (T * T), out=d2s)
+        u[...] = -12.0 / (T * T * T)
 
 
-class QuinticScaling(TimeScaling):
+class QuinticScaling(_ClosedForm):
     """Quintic polynomial ``s = 10u^3 - 15u^4 + 6u^5``, ``u = t/T``.
 
     ``ds = 30u^2(1-u)^2/T``, ``d2s = 60u(1-u)(1-2u)/T^2``, ``d3s = 60(1 - 6u + 6u^2)/T^3``.
@@ -658,15 +804,33 @@ class QuinticScaling(TimeScaling):
 
     def evaluate(self, t: np.ndarray) -> tuple[Any, Any, Any, Any]:
         """The quintic and its derivatives."""
+        return self._evaluate(t)
+
+    def _evaluate_into(self, t: np.ndarray, out: np.ndarray, ordered: bool) -> None:
+        # in place: u in out[3], w = u (1 - u) in out[2] until the last two rows are written
         T = self._T
-        u = t / T
-        w = 1.0 - u
-        return (
-            u * u * u * (10.0 + u * (6.0 * u - 15.0)),
-            30.0 * (u * w) ** 2 / T,
-            60.0 * u * w * (1.0 - 2.0 * u) / (T * T),
-            60.0 * (1.0 + 6.0 * u * (u - 1.0)) / (T * T * T),
-        )
+        s, ds, uw, u = out
+        np.divide(t, T, out=u)
+        np.multiply(u, 6.0, out=s)  # s = u^3 (10 + u (6u - 15))
+        np.subtract(s, 15.0, out=s)
+        np.multiply(s, u, out=s)
+        np.add(s, 10.0, out=s)
+        np.multiply(u, u, out=uw)
+        np.multiply(uw, u, out=uw)
+        np.multiply(uw, s, out=s)
+        np.minimum(s, 1.0, out=s)  # no rounding above 1 (the goal is exactly s = 1)
+        np.subtract(1.0, u, out=uw)
+        np.multiply(uw, u, out=uw)
+        np.multiply(uw, uw, out=ds)  # ds = 30 (u (1 - u))^2 / T
+        np.multiply(ds, 30.0 / T, out=ds)
+        d3s = np.multiply(uw, -6.0)  # d3s = 60 (1 - 6 u (1 - u)) / T^3
+        np.add(d3s, 1.0, out=d3s)
+        np.multiply(d3s, 60.0 / (T * T * T), out=d3s)
+        np.multiply(u, -2.0, out=u)  # d2s = 60 u (1 - u) (1 - 2u) / T^2
+        np.add(u, 1.0, out=u)
+        np.multiply(uw, u, out=uw)
+        np.multiply(uw, 60.0 / (T * T), out=out[2])
+        out[3] = d3s
 
 
 # --------------------------------------------------------------------------------------------
@@ -880,7 +1044,7 @@ def jerk_limited_trajectory(
     return ProfileSample(float(tt) if tt.ndim == 0 else tt, p, v, a, jk)
 
 
-class JerkLimitedScaling(TimeScaling):
+class JerkLimitedScaling(_ClosedForm):
     """Seven-segment jerk-limited S-curve from 0 to 1, minimum time for the limits.
 
     Jerk ``+j, 0, -j`` (acceleration phase), cruise, ``-j, 0, +j`` (deceleration phase); the
@@ -925,7 +1089,10 @@ class JerkLimitedScaling(TimeScaling):
 
     def evaluate(self, t: np.ndarray) -> tuple[Any, Any, Any, Any]:
         """Piecewise cubic formulas; the deceleration is the mirror image of the acceleration."""
-        return _pieces_eval(t, self._pieces, 1.0)
+        return self._evaluate(t)
+
+    def _evaluate_into(self, t: np.ndarray, out: np.ndarray, ordered: bool) -> None:
+        _pieces_into(t, self._pieces, out, ordered)
 
     def __repr__(self) -> str:
         return (
@@ -1023,6 +1190,10 @@ class Profile:
         delta = self._goal - self._start
         delta.setflags(write=False)
         self._delta = delta
+        # axes on which start + 1 * delta is not bit for bit the goal (rounding, or -0.0)
+        end = self._start + delta
+        differs = (end != self._goal) | (np.signbit(end) != np.signbit(self._goal))
+        self._inexact = np.flatnonzero(differs).tolist()
         self._scaling = scaling if np.any(delta != 0.0) else StepScaling()
         self._kind = str(kind)
 
@@ -1085,24 +1256,50 @@ class Profile:
         >>> p.sample([0.0, 1.0, 2.0, 3.0]).velocity.shape
         (4, 3)
         """
-        tt = _as_times(t)
-        sc = self._scaling._sample(tt)
-        shape = tt.shape + (3,)
-        out = np.empty((4,) + shape)  # one block: position, velocity, acceleration, jerk
-        # per axis (3 passes), vectorized over samples; C-ordered output. Python floats as
-        # factors: NumPy's strided out= path is several times slower with NumPy scalars.
-        delta, start = self._delta.tolist(), self._start.tolist()
-        for i in range(3):
-            for k in range(4):
-                np.multiply(sc[k], delta[i], out=out[k][..., i])
-            np.add(out[0][..., i], start[i], out=out[0][..., i])
-        hold = sc.s >= 1.0  # s = 1: the goal exactly (start + delta may differ by an ulp)
-        if hold.all():
-            out[0][...] = self._goal
-        elif hold.any():
-            out[0][hold] = self._goal
+        tt, ordered = _as_times_ordered(t)
+        sc = self._scaling
+        out = np.empty((4,) + tt.shape + (3,))  # one block: position, velocity, acceleration, jerk
+        if not (isinstance(sc, _ClosedForm) and sc._unit_s):  # a custom scaling
+            self._fill(out, np.stack(sc._sample(tt)))
+        elif not ordered:
+            self._fill(out, sc._rows(tt, False))
+        else:  # a grid: the motion t[:n] <= T, then the goal held
+            n = int(np.searchsorted(tt, sc.duration, side="right"))
+            rows = np.empty((4, n))
+            sc._evaluate_into(tt[:n], rows, True)
+            self._fill(out[:, :n], rows)
+            for i, g in enumerate(self._goal.tolist()):
+                out[0, n:, i] = g
+            out[1:, n:] = 0.0
         time = float(tt) if tt.ndim == 0 else tt
         return ProfileSample(time, out[0], out[1], out[2], out[3])
+
+    def _fill(self, out: np.ndarray, rows: np.ndarray) -> None:
+        """``out[k][..., i] = start_i [k = 0] + delta_i rows[k]``; the goal exactly at s = 1.
+
+        One column at a time (a strided write per axis and derivative), vectorized over the
+        samples. Python floats as factors: cheaper per call than NumPy scalars.
+        """
+        s = rows[0]
+        moved = np.empty(s.shape)
+        for i, (d, x0) in enumerate(zip(self._delta.tolist(), self._start.tolist(), strict=True)):
+            np.multiply(s, d, out=moved)
+            np.add(moved, x0, out=out[0][..., i])
+            np.multiply(rows[1:], d, out=out[1:][..., i])
+        # s = 1 is the goal exactly. With s <= 1 (built-in scalings) start + delta is the goal
+        # except on the axes where it rounds differently; a custom scaling may exceed 1, then
+        # the goal is held there too.
+        if self._scaling._unit_s:
+            if self._inexact:
+                hold = s >= 1.0
+                for i in self._inexact:
+                    np.copyto(out[0][..., i], self._goal[i], where=hold)
+        else:
+            hold = s >= 1.0
+            if hold.all():
+                out[0][...] = self._goal
+            elif hold.any():
+                out[0][hold] = self._goal
 
     def __repr__(self) -> str:
         return (
