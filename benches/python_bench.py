@@ -6,7 +6,9 @@ Compares the call forms of ``mecanum_adrc.Controller`` (numpy arrays, lists, ``s
 with a preallocated output, ``step_batch`` per sample), the NumPy reference implementation used
 by the tests, a plain-Python scalar implementation of the same equations (below, for comparison
 only), and pyadrc's ``StateSpace`` controller (one per axis, three calls) if it is installed.
-Also times the vectorized profile sampling per point. Prints a table: median of 7 runs.
+Also times the vectorized profile sampling per point. Prints a table: median of 7 runs, the
+per-call time as measured ("gross") and after subtracting the cost of the benchmark's own loop
+(a call of a lambda that fetches the same arguments and calls nothing: "net").
 """
 
 from __future__ import annotations
@@ -97,8 +99,8 @@ def main() -> None:
     args = parser.parse_args()
     n = args.calls
     rng = np.random.default_rng(0)
-    ys = rng.normal(0, 1e-3, (1024, 3))
-    ys_list = ys.tolist()
+    ys = list(rng.normal(0, 1e-3, (1024, 3)))  # 1-D rows, made once
+    ys_list = [y.tolist() for y in ys]
     p, z = np.array([-0.1, 0.1, 0.0]), np.zeros(3)
     pl, zl = p.tolist(), z.tolist()
     rows = []
@@ -108,6 +110,7 @@ def main() -> None:
         idx[0] = (idx[0] + 1) & 1023
         return idx[0]
 
+    loop = per_call(lambda: (ys[nxt()], p, z, z), n)
     c = Controller()
     rows.append(
         ("Controller.step, numpy arrays (4)", per_call(lambda: c.step(ys[nxt()], p, z, z), n))
@@ -180,7 +183,9 @@ def main() -> None:
         rows.append(("pyadrc (not installed)", float("nan")))
     t = np.arange(10_000) * 1e-3
     for kind, prof in [
+        ("step", profiles.step([0, 0, 0], [-0.5, 0.5, 0])),
         ("cubic", profiles.cubic([0, 0, 0], [-0.5, 0.5, 0], 4.0)),
+        ("quintic", profiles.quintic([0, 0, 0], [-0.5, 0.5, 0], 4.0)),
         (
             "trapezoid",
             profiles.trapezoid([0, 0, 0], [-0.5, 0.5, 0], duration=4.0, accel_fraction=1 / 3),
@@ -201,10 +206,13 @@ def main() -> None:
         f"numpy {np.__version__}, {platform.machine()} {platform.processor() or ''}".rstrip()
     )
     width = max(len(name) for name, _ in rows)
-    print(f"{'call':<{width}}  {'median':>10}")
+    print(f"benchmark loop overhead per call: {loop * 1e6:.3f} us (subtracted in 'net')")
+    print(f"{'call':<{width}}  {'gross':>10}  {'net':>10}")
     for name, sec in rows:
-        cell = "-" if math.isnan(sec) else f"{sec * 1e6:8.3f} us"
-        print(f"{name:<{width}}  {cell:>10}")
+        per_point = name.startswith("profile") or "per sample" in name
+        net = sec if per_point else sec - loop
+        cells = ["-" if math.isnan(x) else f"{x * 1e6:8.3f} us" for x in (sec, net)]
+        print(f"{name:<{width}}  {cells[0]:>10}  {cells[1]:>10}")
 
 
 if __name__ == "__main__":

@@ -48,6 +48,40 @@ def test_lists_tuples_int_and_strided_inputs_are_accepted():
     np.testing.assert_array_equal(c.step([0, 0, 0], (0.0, 0.0, 0.0)), c.step(ints, ref))
 
 
+def _layouts(v: np.ndarray) -> dict[str, object]:
+    """The same three values in every memory layout the fast reader must handle or refuse."""
+    buf = np.zeros(3 * 8 + 1, dtype=np.uint8)
+    unaligned = np.frombuffer(buf.data, dtype=np.float64, count=3, offset=1)
+    unaligned[:] = v
+    wide = np.zeros(9)
+    wide[::3] = v
+    return {
+        "contiguous": v.copy(),
+        "reversed view": v[::-1].copy()[::-1],
+        "strided view": wide[::3],
+        "unaligned": unaligned,
+        "big-endian": v.astype(">f8"),
+        "float32": v.astype(np.float32),  # exact for these dyadic values
+        "matrix row": np.asarray(np.atleast_2d(v))[0],
+        "tuple of floats": tuple(v.tolist()),
+        "list of floats": v.tolist(),
+        "tuple of numpy floats": tuple(np.float64(x) for x in v),
+    }
+
+
+@pytest.mark.parametrize("layout", list(_layouts(np.zeros(3))))
+def test_every_input_layout_reads_the_same_values(layout: str) -> None:
+    y = np.array([0.015625, -0.25, 0.5])
+    p = np.array([-0.5, 0.75, -0.125])
+    a, b = Controller(), Controller()
+    for _ in range(3):
+        want = a.step(y, p, p, y)
+        got = b.step(
+            _layouts(y)[layout], _layouts(p)[layout], _layouts(p)[layout], _layouts(y)[layout]
+        )
+        np.testing.assert_array_equal(got, want)
+
+
 def test_step_into_rejects_bad_outputs():
     c = Controller()
     with pytest.raises(ShapeError, match="out"):

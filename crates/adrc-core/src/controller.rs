@@ -281,13 +281,16 @@ impl Controller {
         acc_ref: &Vector3<f64>,
         t: Option<f64>,
     ) -> Result<Vector3<f64>> {
-        for (name, v) in [
-            ("pos_ref", pos_ref),
-            ("vel_ref", vel_ref),
-            ("acc_ref", acc_ref),
-        ] {
-            for x in v.iter() {
-                within(name, *x, -MAX_SIGNAL, MAX_SIGNAL, "(m, rad, s)")?;
+        let in_range = |v: &Vector3<f64>| v.iter().all(|x| x.abs() <= MAX_SIGNAL);
+        if !(in_range(pos_ref) && in_range(vel_ref) && in_range(acc_ref)) {
+            for (name, v) in [
+                ("pos_ref", pos_ref),
+                ("vel_ref", vel_ref),
+                ("acc_ref", acc_ref),
+            ] {
+                for x in v.iter() {
+                    within(name, *x, -MAX_SIGNAL, MAX_SIGNAL, "(m, rad, s)")?;
+                }
             }
         }
         let raw_dt = match t {

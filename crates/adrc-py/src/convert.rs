@@ -96,14 +96,84 @@ pub fn scalar_or(
 /// `N` finite floats from a 1-D numpy array or a sequence of numbers.
 pub fn vec_n<const N: usize>(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<[f64; N]> {
     let out = vec_n_any::<N>(obj, name)?;
+    if out.iter().all(|x| x.is_finite()) {
+        return Ok(out);
+    }
     for x in out {
         core(adrc_core::error::finite(name, x))?;
     }
     Ok(out)
 }
 
+/// The common case read straight from the numpy object: a 1-D float64 array of length `N` in
+/// native byte order, any stride. `None` for anything else (the general path then decides).
+/// Costs a few dozen instructions, against a few hundred for rust-numpy's checked cast.
+fn raw_f64_vector<const N: usize>(obj: &Bound<'_, PyAny>) -> Option<[f64; N]> {
+    use numpy::npyffi::{PyArrayObject, NPY_TYPES};
+    let py = obj.py();
+    // SAFETY: `PyArray_Check` tells that `obj` is a numpy array, so its object is a
+    // `PyArrayObject` whose `dimensions` and `strides` hold `nd` entries and whose `data`
+    // holds the elements at those strides; the GIL is held and no Python code runs while the
+    // `N` values are copied out, so nothing can resize or free them meanwhile. Unaligned
+    // data is read with `read_unaligned`.
+    unsafe {
+        if numpy::npyffi::PyArray_Check(py, obj.as_ptr()) == 0 {
+            return None;
+        }
+        let a = obj.as_ptr().cast::<PyArrayObject>();
+        if (*a).nd != 1 || *(*a).dimensions != N as isize {
+            return None;
+        }
+        let d = (*a).descr;
+        let native = (*d).byteorder == b'=' as std::ffi::c_char
+            || (cfg!(target_endian = "little") && (*d).byteorder == b'<' as std::ffi::c_char);
+        if (*d).type_num != NPY_TYPES::NPY_DOUBLE as std::ffi::c_int || !native {
+            return None;
+        }
+        let stride = *(*a).strides;
+        let data = (*a).data;
+        let mut out = [0.0; N];
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = data
+                .offset(i as isize * stride)
+                .cast::<f64>()
+                .read_unaligned();
+        }
+        Some(out)
+    }
+}
+
+/// The common case of a sequence: an exact `tuple` or `list` of `N` exact Python floats.
+fn raw_float_sequence<const N: usize>(obj: &Bound<'_, PyAny>) -> Option<[f64; N]> {
+    let mut out = [0.0; N];
+    let fill = |item: Bound<'_, PyAny>, o: &mut f64| -> Option<()> {
+        *o = item.cast_exact::<PyFloat>().ok()?.value();
+        Some(())
+    };
+    if let Ok(t) = obj.cast_exact::<PyTuple>() {
+        if t.len() != N {
+            return None;
+        }
+        for (i, o) in out.iter_mut().enumerate() {
+            fill(t.get_item(i).ok()?, o)?;
+        }
+        return Some(out);
+    }
+    let l = obj.cast_exact::<PyList>().ok()?;
+    if l.len() != N {
+        return None;
+    }
+    for (i, o) in out.iter_mut().enumerate() {
+        fill(l.get_item(i).ok()?, o)?;
+    }
+    Some(out)
+}
+
 /// `N` floats (NaN and infinities allowed) from a 1-D numpy array or a sequence of numbers.
 pub fn vec_n_any<const N: usize>(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<[f64; N]> {
+    if let Some(v) = raw_f64_vector::<N>(obj).or_else(|| raw_float_sequence::<N>(obj)) {
+        return Ok(v);
+    }
     let mut out = [0.0; N];
     if let Ok(arr) = obj.cast::<PyArray1<f64>>() {
         // Fast path: a float64 vector, read element by element (any stride) without taking a
