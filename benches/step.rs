@@ -142,6 +142,8 @@ fn benches(c: &mut Criterion) {
         });
     }
     let mut p = PaperPlant::new(&robot, PaperPlantConfig::default(), dt).unwrap();
+    // Constant (zero) disturbance: the force is held over the period, the sub-steps are the
+    // integrator's linear map.
     group.bench_function("paper_plant_advance_rk4_10", |b| {
         b.iter(|| p.advance(black_box(0), black_box(&Vector3::new(0.1, 0.2, 0.0))))
     });
@@ -177,13 +179,21 @@ fn benches(c: &mut Criterion) {
     group.finish();
 
     let mut group = c.benchmark_group("closed_loop_step");
-    for (name, integrator) in [
-        ("euler_10", Integrator::SemiImplicitEuler),
-        ("rk4_10", Integrator::Rk4),
+    let constant = Disturbance::Constant(Vector3::new(2.0, 0.0, 0.0));
+    // A disturbance that changes within the period: evaluated at every sub-step.
+    let sine = Disturbance::Sine {
+        amplitude: Vector3::new(2.0, 1.0, 0.0),
+        omega: Vector3::new(3.0, 5.0, 1.0),
+        phase: Vector3::zeros(),
+    };
+    for (name, integrator, disturbance) in [
+        ("euler_10", Integrator::SemiImplicitEuler, &constant),
+        ("rk4_10", Integrator::Rk4, &constant),
+        ("rk4_10_sine_disturbance", Integrator::Rk4, &sine),
     ] {
         let cfg = PaperPlantConfig {
             integrator,
-            disturbance: Disturbance::Constant(Vector3::new(2.0, 0.0, 0.0)),
+            disturbance: disturbance.clone(),
             ..Default::default()
         };
         for portable in [false, true] {

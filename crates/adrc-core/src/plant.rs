@@ -96,6 +96,18 @@ impl Disturbance {
             Self::Samples(rows) => rows[k.min(rows.len() - 1)],
         }
     }
+
+    /// The disturbance over period `k` when it does not change within the period (none,
+    /// constant, samples); `None` when it may (step, sine).
+    #[inline]
+    pub fn held_over_period(&self, k: usize) -> Option<Vector3<f64>> {
+        match self {
+            Self::None => Some(Vector3::zeros()),
+            Self::Constant(v) => Some(*v),
+            Self::Samples(rows) => Some(rows[k.min(rows.len() - 1)]),
+            Self::Step { .. } | Self::Sine { .. } => None,
+        }
+    }
 }
 
 /// Wheel-level signals of a plant that models its wheels, over the last control period.
@@ -165,6 +177,9 @@ pub struct PaperPlant {
     h: f64,
     inv_m_true: Vector3<f64>,
     mu_true: Vector3<f64>,
+    /// One sub-step under a force `f` held over it is linear in `(qd, f)`:
+    /// `q' = q + sub[0] qd + sub[1] f`, `qd' = sub[2] qd + sub[3] f` (per axis).
+    sub: [Vector3<f64>; 4],
     q: Vector3<f64>,
     qd: Vector3<f64>,
 }
@@ -203,11 +218,24 @@ impl PaperPlant {
                 value: config.substeps as f64,
             });
         }
+        let inv_m_true = m_true.map(|x| 1.0 / x);
+        // The sub-step's coefficients: the integrator applied to the unit velocity and to the
+        // unit force (superposition; the acceleration (f - mu qd) / M is linear).
+        let basis = |v0: f64, f: f64| {
+            let (mut q, mut v) = (Vector3::zeros(), Vector3::repeat(v0));
+            let force = Vector3::repeat(f);
+            config.integrator.step(0.0, h, &mut q, &mut v, |_, _, v| {
+                (force - mu_true.component_mul(v)).component_mul(&inv_m_true)
+            });
+            (q, v)
+        };
+        let ((qv, vv), (qf, vf)) = (basis(1.0, 0.0), basis(0.0, 1.0));
         Ok(Self {
-            h: dt / config.substeps as f64,
+            h,
             dt,
-            inv_m_true: m_true.map(|x| 1.0 / x),
+            inv_m_true,
             mu_true,
+            sub: [qv, qf, vv, vf],
             config,
             q: Vector3::zeros(),
             qd: Vector3::zeros(),
@@ -250,6 +278,20 @@ impl Plant for PaperPlant {
 
     fn advance(&mut self, k: usize, tau: &Vector3<f64>) -> Vector3<f64> {
         let (mut q, mut qd) = (self.q, self.qd);
+        if let Some(d) = self.config.disturbance.held_over_period(k) {
+            // The force is constant over the period: each sub-step is the linear map above
+            // (the same integrator, to rounding), two multiply-adds per state on the chain.
+            let f = tau + d;
+            let [qv, qf, vv, vf] = self.sub;
+            let (fq, fv) = (qf.component_mul(&f), vf.component_mul(&f));
+            for _ in 0..self.config.substeps {
+                q += qv.component_mul(&qd) + fq;
+                qd = vv.component_mul(&qd) + fv;
+            }
+            self.q = q;
+            self.qd = qd;
+            return *tau;
+        }
         let t0 = k as f64 * self.dt;
         for j in 0..self.config.substeps {
             let t = t0 + j as f64 * self.h;
@@ -284,6 +326,46 @@ mod tests {
         for i in 0..3 {
             let v = tau[i] / mu[i] * (1.0 - (-mu[i] / m[i] * 1.0).exp());
             assert!((p.velocity()[i] - v).abs() < 1e-10, "axis {i}");
+        }
+    }
+
+    /// The linear-map sub-steps (force held over the period) against the integrator itself
+    /// (a step disturbance that is on from the start takes the general path), both schemes.
+    #[test]
+    fn held_force_sub_steps_match_the_integrator() {
+        let robot = Robot::paper();
+        let unc = Uncertainty::new(&robot, [1.2, -0.5, 0.01], [0.3, 0.0, -0.05]).unwrap();
+        let d = Vector3::new(2.0, -1.0, 0.05);
+        for integrator in [Integrator::Rk4, Integrator::SemiImplicitEuler] {
+            let cfg = |disturbance| PaperPlantConfig {
+                uncertainty: unc,
+                disturbance,
+                integrator,
+                substeps: 7,
+            };
+            let mut fast = PaperPlant::new(&robot, cfg(Disturbance::Constant(d)), 1e-3).unwrap();
+            let general = Disturbance::Step {
+                time: -1.0,
+                value: d,
+            };
+            let mut slow = PaperPlant::new(&robot, cfg(general), 1e-3).unwrap();
+            for p in [&mut fast, &mut slow] {
+                p.reset(
+                    &Vector3::new(0.1, -0.2, 0.3),
+                    &Vector3::new(0.5, 0.25, -1.0),
+                );
+            }
+            for k in 0..5000 {
+                let tau = Vector3::new((k as f64 * 0.01).sin(), 1.0, -0.1 * (k % 7) as f64);
+                fast.advance(k, &tau);
+                slow.advance(k, &tau);
+                let (dq, dv) = (fast.pose() - slow.pose(), fast.velocity() - slow.velocity());
+                let scale = 1.0 + slow.pose().amax() + slow.velocity().amax();
+                assert!(
+                    dq.amax().max(dv.amax()) < 1e-12 * scale,
+                    "{integrator:?} k {k}"
+                );
+            }
         }
     }
 
