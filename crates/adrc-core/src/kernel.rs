@@ -4,9 +4,9 @@
 //! one or two vector instructions.
 //!
 //! The equations are those of `docs/model.md` (sections 4.1, 5 and 6), with the per-period
-//! constants folded (section 8 of `docs/model.md` lists the folded form). The standalone
+//! constants folded (section 9 of `docs/model.md` lists the folded form). The standalone
 //! [`crate::Observer`] and [`crate::Butterworth3`] implement the same steps in the unfolded
-//! form; `tests/invariants.rs` checks that both agree.
+//! form; the kernel's tests check that both agree.
 //!
 //! On x86-64 CPUs with AVX the kernel runs in a copy compiled for AVX (selected once, when a
 //! controller is built). Rust does not contract `a * b + c` into fused multiply-adds, so both
@@ -36,8 +36,10 @@ pub(crate) fn axes(l: &Lanes) -> Vector3<f64> {
     Vector3::new(l[0], l[1], l[2])
 }
 
-/// The constants of one sample interval `dt`, per lane (padding lanes zero).
+/// The constants of one sample interval `dt`, per lane (padding lanes zero). Aligned so that
+/// no four-lane load straddles a cache line.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(64))]
 pub(crate) struct Coeffs {
     pub dt: f64,
     // Explicit observer (section 4.1, forward Euler).
@@ -162,8 +164,9 @@ impl Coeffs {
     }
 }
 
-/// The controller's state, per lane.
+/// The controller's state, per lane (aligned as [`Coeffs`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[repr(C, align(64))]
 pub(crate) struct State {
     /// Position estimate xh1 (m, m, rad).
     pub x1: Lanes,
@@ -196,52 +199,131 @@ pub(crate) struct Inputs<'a> {
     pub a: &'a Vector3<f64>,
 }
 
-/// The reference of one period, per lane.
-struct Reference {
-    p: Lanes,
-    v: Lanes,
-    a: Lanes,
+/// Four lanes as a value with element-wise arithmetic. Every operation is written out for the
+/// four lanes, and choices are bit masks, not branches, so that the compiler emits the same
+/// straight-line (vectorized) code whatever it inlines the kernel into: a branch on the sign of
+/// the innovation would be mispredicted about every other step in a sliding regime.
+#[derive(Clone, Copy)]
+struct V(Lanes);
+
+/// Per-lane masks, all ones or all zeros.
+#[derive(Clone, Copy)]
+struct Mask([u64; LANES]);
+
+macro_rules! lanewise {
+    ($trait:ident, $f:ident, $op:tt) => {
+        impl std::ops::$trait for V {
+            type Output = V;
+            #[inline(always)]
+            fn $f(self, o: V) -> V {
+                let (a, b) = (self.0, o.0);
+                V([a[0] $op b[0], a[1] $op b[1], a[2] $op b[2], a[3] $op b[3]])
+            }
+        }
+    };
+}
+lanewise!(Add, add, +);
+lanewise!(Sub, sub, -);
+lanewise!(Mul, mul, *);
+
+impl V {
+    const ZERO: V = V([0.0; LANES]);
+    const ONE: V = V([1.0; LANES]);
+
+    #[inline(always)]
+    fn map(self, f: impl Fn(f64) -> f64) -> V {
+        let a = self.0;
+        V([f(a[0]), f(a[1]), f(a[2]), f(a[3])])
+    }
+    #[inline(always)]
+    fn bits(self) -> [u64; LANES] {
+        let a = self.0;
+        [
+            a[0].to_bits(),
+            a[1].to_bits(),
+            a[2].to_bits(),
+            a[3].to_bits(),
+        ]
+    }
+    #[inline(always)]
+    fn from_bits(b: [u64; LANES]) -> V {
+        V([
+            f64::from_bits(b[0]),
+            f64::from_bits(b[1]),
+            f64::from_bits(b[2]),
+            f64::from_bits(b[3]),
+        ])
+    }
+    /// `|x|`: the sign bit cleared.
+    #[inline(always)]
+    fn abs(self) -> V {
+        V::from_bits(self.bits().map(|b| b & !SIGN))
+    }
+    /// 1 with the sign of each lane (`+1` for `+0`, `-1` for `-0`).
+    #[inline(always)]
+    fn sign_of_one(self) -> V {
+        V::from_bits(self.bits().map(|b| (b & SIGN) | 1f64.to_bits()))
+    }
+    /// Lanes where `self > o` (false for NaN).
+    #[inline(always)]
+    fn gt(self, o: V) -> Mask {
+        let (a, b) = (self.0, o.0);
+        let m = |x: f64, y: f64| u64::from(x > y).wrapping_neg();
+        Mask([m(a[0], b[0]), m(a[1], b[1]), m(a[2], b[2]), m(a[3], b[3])])
+    }
 }
 
-#[inline(always)]
-fn read(inp: &Inputs) -> (Lanes, Reference) {
-    let r = Reference {
-        p: lanes(inp.p),
-        v: lanes(inp.v),
-        a: lanes(inp.a),
-    };
-    (lanes(inp.y), r)
+const SIGN: u64 = 1 << 63;
+
+impl Mask {
+    /// `a` where the mask is set, `b` elsewhere.
+    #[inline(always)]
+    fn select(self, a: V, b: V) -> V {
+        let (a, b, m) = (a.bits(), b.bits(), self.0);
+        V::from_bits([
+            (a[0] & m[0]) | (b[0] & !m[0]),
+            (a[1] & m[1]) | (b[1] & !m[1]),
+            (a[2] & m[2]) | (b[2] & !m[2]),
+            (a[3] & m[3]) | (b[3] & !m[3]),
+        ])
+    }
 }
 
 /// `x`, or 0 when `x` is subnormal: a filter left without input decays geometrically into
 /// subnormal numbers, on which arithmetic is one to two orders of magnitude slower.
+/// A bit mask, not arithmetic, so that no operation ever takes the subnormal as an operand.
 #[inline(always)]
 pub(crate) fn flush(x: f64) -> f64 {
-    select(x.abs() < f64::MIN_POSITIVE, 0.0, x)
+    let keep = u64::from(x.abs() >= f64::MIN_POSITIVE || x.is_nan()).wrapping_neg();
+    f64::from_bits(x.to_bits() & keep)
 }
 
+/// [`flush`] on four lanes, as a mask.
 #[inline(always)]
-fn select(c: bool, a: f64, b: f64) -> f64 {
-    if c {
-        a
-    } else {
-        b
-    }
+fn flush4(x: V) -> V {
+    V([f64::MIN_POSITIVE; LANES]).gt(x.abs()).select(V::ZERO, x)
 }
 
-/// Filter and law from the sign term `s` and the new velocity estimate, the implicit
-/// observer's `x1`, `e` already stored. Returns `(f, z1_old)` for the prediction.
+/// Filter (section 5) on the sign term, then the law (section 6) on the new velocity estimate,
+/// both already in `st`. Returns `(F, z1)` (the law's reference part and the filter state before
+/// the step) for the prediction.
 #[inline(always)]
-fn filter_and_law(c: &Coeffs, st: &mut State, y: &Lanes, r: &Reference, i: usize) -> (f64, f64) {
-    let s = st.s[i];
-    let z1 = st.z1[i];
-    let yf = c.b0[i] * s + z1;
-    st.z1[i] = flush(c.b1[i] * s - c.a1[i] * yf + st.z2[i]);
-    st.z2[i] = flush(c.b2[i] * s - c.a2[i] * yf);
-    let f = c.m[i] * r.a[i] + c.mk2[i] * r.v[i] - c.mk1[i] * (y[i] - r.p[i]);
-    st.tau[i] = c.kappa[i] * st.x2[i] + f - c.mc3r[i] * yf;
-    st.yf[i] = yf;
-    st.gamma[i] = c.mc3[i] * yf;
+fn filter_and_law(c: &Coeffs, st: &mut State, inp: &Inputs) -> (V, V) {
+    let (y, p, v, a) = (
+        V(lanes(inp.y)),
+        V(lanes(inp.p)),
+        V(lanes(inp.v)),
+        V(lanes(inp.a)),
+    );
+    let s = V(st.s);
+    let z1 = V(st.z1);
+    let yf = V(c.b0) * s + z1;
+    st.z1 = flush4(V(c.b1) * s - V(c.a1) * yf + V(st.z2)).0;
+    st.z2 = flush4(V(c.b2) * s - V(c.a2) * yf).0;
+    let f = V(c.m) * a + V(c.mk2) * v - V(c.mk1) * (y - p);
+    st.tau = (V(c.kappa) * V(st.x2) + f - V(c.mc3r) * yf).0;
+    st.yf = yf.0;
+    st.gamma = (V(c.mc3) * yf).0;
     (f, z1)
 }
 
@@ -249,44 +331,38 @@ fn filter_and_law(c: &Coeffs, st: &mut State, y: &Lanes, r: &Reference, i: usize
 /// filter and the law; `st.pred` must hold the prediction for this interval.
 #[inline(always)]
 fn implicit_body(c: &Coeffs, st: &mut State, inp: &Inputs) {
-    let (y, r) = read(inp);
-    let (y, r) = (&y, &r);
-    for i in 0..LANES {
-        let w = y[i] - st.pred[i];
-        // |w| <= h: inside the sliding band, e = 0 and s = w / h; outside, s = sign(w).
-        let outside = w.abs() > c.h[i];
-        let sg = 1f64.copysign(w);
-        let s = select(outside, sg, w * c.inv_h[i]);
-        let ee = select(outside, w - c.h[i] * sg, 0.0);
-        let e = ee * c.inv_a[i];
-        let xb = c.inv_g[i] * st.x2[i] + c.bx[i] * st.tau[i];
-        st.x2[i] = xb + c.ce[i] * e + c.cs[i] * s;
-        st.x1[i] = y[i] - e;
-        st.e[i] = e;
-        st.s[i] = s;
-        let (f, z1) = filter_and_law(c, st, y, r, i);
-        st.pred[i] =
-            y[i] + c.ak[i] * xb + c.beta[i] * f - c.bm[i] * z1 + c.pe[i] * ee + c.ps[i] * s;
-    }
+    let y = V(lanes(inp.y));
+    let w = y - V(st.pred);
+    // |w| <= h: inside the sliding band, e = 0 and s = w / h; outside, s = sign(w).
+    let outside = w.abs().gt(V(c.h));
+    let sg = w.sign_of_one();
+    let s = outside.select(sg, w * V(c.inv_h));
+    let ee = outside.select(w - V(c.h) * sg, V::ZERO);
+    let e = ee * V(c.inv_a);
+    let xb = V(c.inv_g) * V(st.x2) + V(c.bx) * V(st.tau);
+    st.x2 = (xb + V(c.ce) * e + V(c.cs) * s).0;
+    st.x1 = (y - e).0;
+    st.e = e.0;
+    st.s = s.0;
+    let (f, z1) = filter_and_law(c, st, inp);
+    st.pred = (y + V(c.ak) * xb + V(c.beta) * f - V(c.bm) * z1 + V(c.pe) * ee + V(c.ps) * s).0;
 }
 
 /// One explicit period (section 4.1, forward Euler, `sign(0) = 0`), then the filter and law.
 #[inline(always)]
 fn explicit_body(c: &Coeffs, st: &mut State, inp: &Inputs) {
-    let (y, r) = read(inp);
-    let (y, r) = (&y, &r);
-    let dt = c.dt;
-    for i in 0..LANES {
-        let (x1, x2, e, s) = (st.x1[i], st.x2[i], st.e[i], st.s[i]);
-        let x1n = x1 + dt * (x2 + c.c1[i] * e);
-        let x2n = x2 + dt * (c.b[i] * (-c.mu[i] * x2 + st.tau[i]) + c.c2[i] * e + c.c3[i] * s);
-        let en = y[i] - x1n;
-        st.x1[i] = x1n;
-        st.x2[i] = x2n;
-        st.e[i] = en;
-        st.s[i] = select(en > 0.0, 1.0, 0.0) - select(en < 0.0, 1.0, 0.0);
-        filter_and_law(c, st, y, r, i);
-    }
+    let y = V(lanes(inp.y));
+    let dt = V([c.dt; LANES]);
+    let (x1, x2, e, s) = (V(st.x1), V(st.x2), V(st.e), V(st.s));
+    let x1n = x1 + dt * (x2 + V(c.c1) * e);
+    let drift = V(c.b) * (V(c.mu).map(|m| -m) * x2 + V(st.tau));
+    let x2n = x2 + dt * (drift + V(c.c2) * e + V(c.c3) * s);
+    let en = y - x1n;
+    st.x1 = x1n.0;
+    st.x2 = x2n.0;
+    st.e = en.0;
+    st.s = (en.gt(V::ZERO).select(V::ONE, V::ZERO) - V::ZERO.gt(en).select(V::ONE, V::ZERO)).0;
+    filter_and_law(c, st, inp);
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -331,10 +407,22 @@ pub(crate) fn step(implicit: bool, simd: bool, c: &Coeffs, st: &mut State, inp: 
     }
     let _ = simd;
     if implicit {
-        implicit_body(c, st, inp);
+        implicit_portable(c, st, inp);
     } else {
-        explicit_body(c, st, inp);
+        explicit_portable(c, st, inp);
     }
+}
+
+/// The portable copies, kept out of line like the AVX ones so that every caller runs the same
+/// code whatever it is inlined into.
+#[inline(never)]
+fn implicit_portable(c: &Coeffs, st: &mut State, inp: &Inputs) {
+    implicit_body(c, st, inp);
+}
+
+#[inline(never)]
+fn explicit_portable(c: &Coeffs, st: &mut State, inp: &Inputs) {
+    explicit_body(c, st, inp);
 }
 
 #[cfg(test)]
