@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import pickle
 
 import numpy as np
 import pytest
@@ -106,3 +107,20 @@ def test_copy_is_independent():
     np.testing.assert_array_equal(d.x1_hat, c.x1_hat)
     d.step([0.5, 0, 0], [0, 0, 0])
     assert not np.array_equal(d.x1_hat, c.x1_hat)
+
+
+def test_many_controllers_at_any_address_step_and_copy() -> None:
+    """Controllers live in objects Python allocates (16-byte alignment); each must step, copy and
+    pickle wherever it lands, with the same results as the first one."""
+    y, p = np.array([0.01, -0.02, 0.003]), np.array([0.1, -0.1, 0.0])
+    first = Controller()
+    want = [first.step(y * k, p) for k in range(5)]
+    keep = []
+    for n in range(300):
+        junk = [bytearray(n % 48 + 1) for _ in range(n % 5)]  # vary the heap layout
+        c = Controller()
+        got = [c.step(y * k, p) for k in range(5)]
+        np.testing.assert_array_equal(got, want)
+        keep.extend([c, copy.copy(c), pickle.loads(pickle.dumps(c)), junk])
+    for c in keep[::4]:
+        c.step(y, p)

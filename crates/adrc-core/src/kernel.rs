@@ -36,10 +36,10 @@ pub(crate) fn axes(l: &Lanes) -> Vector3<f64> {
     Vector3::new(l[0], l[1], l[2])
 }
 
-/// The constants of one sample interval `dt`, per lane (padding lanes zero). Aligned so that
-/// no four-lane load straddles a cache line.
+/// The constants of one sample interval `dt`, per lane (padding lanes zero). No alignment
+/// beyond `f64`'s is asked for: Python allocates the objects that hold a controller with 16-byte
+/// alignment only, so an over-aligned type there would be misplaced.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[repr(C, align(64))]
 pub(crate) struct Coeffs {
     pub dt: f64,
     // Explicit observer (section 4.1, forward Euler).
@@ -164,9 +164,8 @@ impl Coeffs {
     }
 }
 
-/// The controller's state, per lane (aligned as [`Coeffs`]).
+/// The controller's state, per lane.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-#[repr(C, align(64))]
 pub(crate) struct State {
     /// Position estimate xh1 (m, m, rad).
     pub x1: Lanes,

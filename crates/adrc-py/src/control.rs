@@ -19,6 +19,10 @@ pub struct PyController {
     pub inner: Controller,
 }
 
+// CPython allocates objects with 16-byte alignment; a pyclass holding an over-aligned type
+// would be misplaced (aligned vector loads then fault). Keep the core's types at <= 16.
+const _: () = assert!(std::mem::align_of::<Controller>() <= 16);
+
 /// A measurement that may be off (None) or non-finite: the fault policy handles those.
 fn measurement(y: Option<&Bound<'_, PyAny>>) -> PyResult<Vector3<f64>> {
     match y {
