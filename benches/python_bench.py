@@ -6,9 +6,9 @@ Compares the call forms of ``mecanum_adrc.Controller`` (numpy arrays, lists, ``s
 with a preallocated output, ``step_batch`` per sample), the NumPy reference implementation used
 by the tests, a plain-Python scalar implementation of the same equations (below, for comparison
 only), and pyadrc's ``StateSpace`` controller (one per axis, three calls) if it is installed.
-Also times the vectorized profile sampling per point. Prints a table: median of 7 runs, the
-per-call time as measured ("gross") and after subtracting the cost of the benchmark's own loop
-(a call of a lambda that fetches the same arguments and calls nothing: "net").
+Also times the vectorized profile sampling per point. Each call form runs in a plain
+``for y in rows:`` loop over pre-made inputs, as a user's loop would; the first row is that loop
+with nothing in it. Prints a table: medians of 7 runs.
 """
 
 from __future__ import annotations
@@ -93,47 +93,52 @@ def per_call(fn, calls: int, repeats: int = 7) -> float:
     return statistics.median(times)
 
 
+def per_row(stmt: str, names: dict, rows: list, repeats: int = 7) -> float:
+    """Median seconds per iteration of ``for y in rows: <stmt>``, a plain loop as a user writes
+    it (the loop itself costs a few tens of ns: see the ``pass`` row)."""
+    ns = dict(names)
+    exec(f"def _run(rows):\n    for y in rows:\n        {stmt}\n", ns)
+    run = ns["_run"]
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        run(rows)
+        times.append((time.perf_counter() - t0) / len(rows))
+    return statistics.median(times)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--calls", type=int, default=100_000)
     args = parser.parse_args()
     n = args.calls
     rng = np.random.default_rng(0)
-    ys = list(rng.normal(0, 1e-3, (1024, 3)))  # 1-D rows, made once
-    ys_list = [y.tolist() for y in ys]
+    ys = list(rng.normal(0, 1e-3, (1024, 3)))  # 1-D float64 rows, made once
     p, z = np.array([-0.1, 0.1, 0.0]), np.zeros(3)
-    pl, zl = p.tolist(), z.tolist()
-    rows = []
-    idx = [0]
-
-    def nxt():
-        idx[0] = (idx[0] + 1) & 1023
-        return idx[0]
-
-    loop = per_call(lambda: (ys[nxt()], p, z, z), n)
-    c = Controller()
-    rows.append(
-        ("Controller.step, numpy arrays (4)", per_call(lambda: c.step(ys[nxt()], p, z, z), n))
-    )
-    rows.append(
-        ("Controller.step, numpy arrays (y, pos)", per_call(lambda: c.step(ys[nxt()], p), n))
-    )
-    rows.append(
-        ("Controller.step, lists (4)", per_call(lambda: c.step(ys_list[nxt()], pl, zl, zl), n))
-    )
-    out = np.empty(3)
-    rows.append(
-        (
-            "Controller.step_into, numpy (4)",
-            per_call(lambda: c.step_into(out, ys[nxt()], p, z, z), n),
-        )
-    )
-    rows.append(
-        (
-            "Controller.step_into, numpy (y, pos)",
-            per_call(lambda: c.step_into(out, ys[nxt()], p), n),
-        )
-    )
+    arrays = [ys[k & 1023] for k in range(n)]
+    lists = [y.tolist() for y in arrays]
+    tuples = [tuple(y) for y in lists]
+    names = {
+        "c": Controller(),
+        "p": p,
+        "z": z,
+        "pl": p.tolist(),
+        "zl": z.tolist(),
+        "pt": tuple(p.tolist()),
+        "zt": (0.0, 0.0, 0.0),
+        "out": np.empty(3),
+    }
+    rows = [("the loop alone (for y in rows: pass)", per_row("pass", names, arrays))]
+    for label, stmt, data in [
+        ("Controller.step, numpy arrays (4)", "c.step(y, p, z, z)", arrays),
+        ("Controller.step, numpy arrays (y, pos)", "c.step(y, p)", arrays),
+        ("Controller.step, lists (4)", "c.step(y, pl, zl, zl)", lists),
+        ("Controller.step, tuples of floats (4)", "c.step(y, pt, zt, zt)", tuples),
+        ("Controller.step_into, numpy (4)", "c.step_into(out, y, p, z, z)", arrays),
+        ("Controller.step_into, numpy (y, pos)", "c.step_into(out, y, p)", arrays),
+    ]:
+        rows.append((label, per_row(stmt, names, data)))
+    c = names["c"]
     big = rng.normal(0, 1e-3, (100_000, 3))
     pos = np.tile(p, (100_000, 1))
     batch = per_call(lambda: c.step_batch(big, pos), 5) / 100_000
@@ -158,13 +163,10 @@ def main() -> None:
         },
         1e-3,
     )
-    rows.append(
-        ("reference (NumPy, tests only)", per_call(lambda: r.step(ys[nxt()], p, z, z), n // 10))
-    )
-    s = ScalarADRC(Robot(), Gains(), 1e-3)
-    rows.append(
-        ("plain-Python scalar, 3 axes", per_call(lambda: s.step(ys_list[nxt()], pl, zl, zl), n))
-    )
+    names.update(r=r, s=ScalarADRC(Robot(), Gains(), 1e-3))
+    ref_time = per_row("r.step(y, p, z, z)", names, arrays[: n // 10])
+    rows.append(("reference (NumPy, tests only)", ref_time))
+    rows.append(("plain-Python scalar, 3 axes", per_row("s.step(y, pl, zl, zl)", names, lists)))
     try:
         import pyadrc
 
@@ -173,12 +175,9 @@ def main() -> None:
             for _ in range(3)
         ]
 
-        def three():
-            y = ys_list[nxt()]
-            for i in range(3):
-                axes[i](y[i], 0.0, pl[i])
-
-        rows.append(("pyadrc StateSpace, 3 axes (3 calls)", per_call(three, n // 5)))
+        names["axes"] = axes
+        stmt = "axes[0](y[0], 0.0, pl[0]); axes[1](y[1], 0.0, pl[1]); axes[2](y[2], 0.0, pl[2])"
+        rows.append(("pyadrc StateSpace, 3 axes (3 calls)", per_row(stmt, names, lists[: n // 5])))
     except ImportError:
         rows.append(("pyadrc (not installed)", float("nan")))
     t = np.arange(10_000) * 1e-3
@@ -206,13 +205,10 @@ def main() -> None:
         f"numpy {np.__version__}, {platform.machine()} {platform.processor() or ''}".rstrip()
     )
     width = max(len(name) for name, _ in rows)
-    print(f"benchmark loop overhead per call: {loop * 1e6:.3f} us (subtracted in 'net')")
-    print(f"{'call':<{width}}  {'gross':>10}  {'net':>10}")
+    print(f"{'call':<{width}}  {'median':>10}")
     for name, sec in rows:
-        per_point = name.startswith("profile") or "per sample" in name
-        net = sec if per_point else sec - loop
-        cells = ["-" if math.isnan(x) else f"{x * 1e6:8.3f} us" for x in (sec, net)]
-        print(f"{name:<{width}}  {cells[0]:>10}  {cells[1]:>10}")
+        cell = "-" if math.isnan(sec) else f"{sec * 1e9:7.0f} ns"
+        print(f"{name:<{width}}  {cell:>10}")
 
 
 if __name__ == "__main__":

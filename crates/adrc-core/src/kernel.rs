@@ -258,10 +258,16 @@ impl V {
     fn abs(self) -> V {
         V::from_bits(self.bits().map(|b| b & !SIGN))
     }
-    /// 1 with the sign of each lane (`+1` for `+0`, `-1` for `-0`).
+    /// `self`'s magnitudes with the signs of `o` (`copysign`).
     #[inline(always)]
-    fn sign_of_one(self) -> V {
-        V::from_bits(self.bits().map(|b| (b & SIGN) | 1f64.to_bits()))
+    fn with_sign_of(self, o: V) -> V {
+        let (a, b) = (self.bits(), o.bits());
+        V::from_bits([
+            (a[0] & !SIGN) | (b[0] & SIGN),
+            (a[1] & !SIGN) | (b[1] & SIGN),
+            (a[2] & !SIGN) | (b[2] & SIGN),
+            (a[3] & !SIGN) | (b[3] & SIGN),
+        ])
     }
     /// Lanes where `self > o` (false for NaN).
     #[inline(always)]
@@ -334,9 +340,9 @@ fn implicit_body(c: &Coeffs, st: &mut State, inp: &Inputs) {
     let w = y - V(st.pred);
     // |w| <= h: inside the sliding band, e = 0 and s = w / h; outside, s = sign(w).
     let outside = w.abs().gt(V(c.h));
-    let sg = w.sign_of_one();
-    let s = outside.select(sg, w * V(c.inv_h));
-    let ee = outside.select(w - V(c.h) * sg, V::ZERO);
+    // sign(w) and h sign(w) as sign copies (exact, and shorter than a multiply).
+    let s = outside.select(V::ONE.with_sign_of(w), w * V(c.inv_h));
+    let ee = outside.select(w - V(c.h).with_sign_of(w), V::ZERO);
     let e = ee * V(c.inv_a);
     let xb = V(c.inv_g) * V(st.x2) + V(c.bx) * V(st.tau);
     st.x2 = (xb + V(c.ce) * e + V(c.cs) * s).0;
@@ -344,7 +350,9 @@ fn implicit_body(c: &Coeffs, st: &mut State, inp: &Inputs) {
     st.e = e.0;
     st.s = s.0;
     let (f, z1) = filter_and_law(c, st, inp);
-    st.pred = (y + V(c.ak) * xb + V(c.beta) * f - V(c.bm) * z1 + V(c.pe) * ee + V(c.ps) * s).0;
+    // The terms known before this step's (e, s) first, so that they add last.
+    let known = y + V(c.ak) * xb + V(c.beta) * f - V(c.bm) * z1;
+    st.pred = (known + (V(c.pe) * ee + V(c.ps) * s)).0;
 }
 
 /// One explicit period (section 4.1, forward Euler, `sign(0) = 0`), then the filter and law.

@@ -1,32 +1,17 @@
-//! Per-step costs of the core: `cargo bench -p adrc-core`.
+//! The full controller step (observer + filter + law, 3 axes) and its scalar floor:
+//! `cargo bench -p adrc-core --bench controller`.
 //!
-//! Seeded inputs (a fixed pseudo-random measurement stream), each component on its own, the full
-//! controller step in both observer forms, a closed-loop step, and a "floor": the same implicit
-//! controller step hand-written on plain `[f64; 3]` arrays in the unfolded form. The controller
-//! and closed-loop benches run twice: the AVX copy of the kernel and the portable one.
+//! Both observer forms, each in the kernel's AVX copy (where the CPU has AVX) and its portable
+//! copy, and a "floor": the same implicit step hand-written on plain `[f64; 3]` arrays in the
+//! textbook (unfolded) form of `docs/model.md`.
 
 use std::hint::black_box;
 
-use adrc_core::{
-    Butterworth3, Controller, ControllerOptions, Disturbance, Gains, Integrator, Observer,
-    ObserverKind, PaperPlant, PaperPlantConfig, Plant, Robot,
-};
+use adrc_core::{Controller, ControllerOptions, Gains, ObserverKind, Robot};
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector3;
 
-/// A small xorshift generator: the measurement noise of the benches, seeded.
-fn stream(n: usize, seed: u64) -> Vec<Vector3<f64>> {
-    let mut s = seed;
-    let mut next = || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
-    (0..n)
-        .map(|_| Vector3::new(next(), next(), next()) * 1e-3)
-        .collect()
-}
+mod common;
 
 /// The implicit controller step on plain arrays, from `docs/model.md` (the floor).
 struct Scalar {
@@ -115,40 +100,13 @@ impl Scalar {
     }
 }
 
-fn benches(c: &mut Criterion) {
+fn bench(c: &mut Criterion) {
     let robot = Robot::paper();
     let gains = Gains::paper();
-    let dt = 1e-3;
-    let ys = stream(4096, 0x5eed);
+    let ys = common::stream(4096, 0x5eed);
     let target = Vector3::new(-0.2, 0.2, 0.0);
     let z = Vector3::zeros();
-
-    let mut group = c.benchmark_group("component");
-    let mut f = Butterworth3::new(gains.cutoff.into(), dt).unwrap();
     let mut k = 0;
-    group.bench_function("butterworth3_step", |b| {
-        b.iter(|| {
-            k = (k + 1) & 4095;
-            black_box(f.step(black_box(&ys[k])))
-        })
-    });
-    for kind in [ObserverKind::Implicit, ObserverKind::Explicit] {
-        let mut o = Observer::new(&robot, gains.observer, dt, kind).unwrap();
-        group.bench_function(format!("observer_update_{}", kind.name()), |b| {
-            b.iter(|| {
-                k = (k + 1) & 4095;
-                black_box(o.update(black_box(&ys[k]), black_box(&z)))
-            })
-        });
-    }
-    let mut p = PaperPlant::new(&robot, PaperPlantConfig::default(), dt).unwrap();
-    // Constant (zero) disturbance: the force is held over the period, the sub-steps are the
-    // integrator's linear map.
-    group.bench_function("paper_plant_advance_rk4_10", |b| {
-        b.iter(|| p.advance(black_box(0), black_box(&Vector3::new(0.1, 0.2, 0.0))))
-    });
-    group.finish();
-
     let mut group = c.benchmark_group("controller_step");
     for kind in [ObserverKind::Implicit, ObserverKind::Explicit] {
         let opts = ControllerOptions {
@@ -167,7 +125,7 @@ fn benches(c: &mut Criterion) {
             });
         }
     }
-    let mut floor = Scalar::new(&robot, &gains, dt);
+    let mut floor = Scalar::new(&robot, &gains, common::DT);
     let ys_arr: Vec<[f64; 3]> = ys.iter().map(|v| (*v).into()).collect();
     let (t, zz) = ([-0.2, 0.2, 0.0], [0.0; 3]);
     group.bench_function("scalar_floor_implicit", |b| {
@@ -177,43 +135,7 @@ fn benches(c: &mut Criterion) {
         })
     });
     group.finish();
-
-    let mut group = c.benchmark_group("closed_loop_step");
-    let constant = Disturbance::Constant(Vector3::new(2.0, 0.0, 0.0));
-    // A disturbance that changes within the period: evaluated at every sub-step.
-    let sine = Disturbance::Sine {
-        amplitude: Vector3::new(2.0, 1.0, 0.0),
-        omega: Vector3::new(3.0, 5.0, 1.0),
-        phase: Vector3::zeros(),
-    };
-    for (name, integrator, disturbance) in [
-        ("euler_10", Integrator::SemiImplicitEuler, &constant),
-        ("rk4_10", Integrator::Rk4, &constant),
-        ("rk4_10_sine_disturbance", Integrator::Rk4, &sine),
-    ] {
-        let cfg = PaperPlantConfig {
-            integrator,
-            disturbance: disturbance.clone(),
-            ..Default::default()
-        };
-        for portable in [false, true] {
-            let mut plant = PaperPlant::new(&robot, cfg.clone(), dt).unwrap();
-            let mut ctrl = Controller::new(robot, gains, ControllerOptions::default()).unwrap();
-            ctrl.set_portable(portable);
-            let mut step = 0usize;
-            let name = format!("{name}{}", if portable { "_portable" } else { "" });
-            group.bench_function(name, |b| {
-                b.iter(|| {
-                    let tau = ctrl.step(&plant.pose(), &target, &z, &z);
-                    plant.advance(step, &tau);
-                    step += 1;
-                    black_box(tau)
-                })
-            });
-        }
-    }
-    group.finish();
 }
 
-criterion_group!(step, benches);
-criterion_main!(step);
+criterion_group!(controller, bench);
+criterion_main!(controller);
