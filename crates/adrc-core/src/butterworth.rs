@@ -58,6 +58,14 @@ impl Biquad {
     }
 }
 
+impl Biquad {
+    /// The state `(z1, z2)` of the transposed direct form II in which a constant input `y`
+    /// gives the output `y` (DC gain 1): `z1 = (1 - b0) y`, `z2 = (b2 - a2) y`.
+    pub fn steady_state(&self, y: f64) -> (f64, f64) {
+        ((1.0 - self.b0) * y, (self.b2 - self.a2) * y)
+    }
+}
+
 /// Three independent Butterworth filters (x, y, theta) in transposed direct form II.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Butterworth3 {
@@ -131,8 +139,9 @@ impl Butterworth3 {
     /// Sets the state to the steady state of a constant input `y`, so that the output is `y`
     /// and stays `y` while the input does (bumpless start at a known output).
     pub fn settle_at(&mut self, y: &Vector3<f64>) {
-        self.z1 = (Vector3::repeat(1.0) - self.b0).component_mul(y);
-        self.z2 = (self.b2 - self.a2).component_mul(y);
+        for i in 0..3 {
+            (self.z1[i], self.z2[i]) = self.coefficients(i).steady_state(y[i]);
+        }
     }
 
     /// Cut-offs (rad/s).

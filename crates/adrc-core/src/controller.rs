@@ -3,7 +3,6 @@
 
 use nalgebra::Vector3;
 
-use crate::butterworth::Butterworth3;
 use crate::error::{
     each3, finite, non_negative, period, positive, within, AdrcError, Result, MAX_GAIN, MAX_SIGNAL,
 };
@@ -230,27 +229,22 @@ impl Controller {
         let dt = self.options.dt;
         let coeffs = Coeffs::new(&self.robot, &gains, dt, self.options.rejection)?;
         self.policy.validate(dt, gains.cutoff.max())?;
-        // The filter restarts at the steady state of output z: z1 = (1 - b0) z, z2 = (b2 - a2) z.
-        let mut settled = Butterworth3::new(gains.cutoff.into(), dt)?;
         let m_c3 = coeffs.mc3;
         let z = Vector3::from_fn(|i, _| {
-            let z = self.state.gamma[i] / m_c3[i];
+            let z = self.disturbance()[i] / m_c3[i];
             if m_c3[i] > 0.0 && z.is_finite() {
                 z
             } else {
                 0.0
             }
         });
-        settled.settle_at(&z);
-        let (z1, z2) = settled.state();
+        // The filter restarts at the steady state of output z.
+        for i in 0..3 {
+            (self.state.z1[i], self.state.z2[i]) = coeffs.biquad(i).steady_state(z[i]);
+        }
         self.gains = gains;
         self.coeffs = coeffs;
-        self.state.z1 = lanes(&z1);
-        self.state.z2 = lanes(&z2);
         self.state.yf = lanes(&z);
-        for i in 0..3 {
-            self.state.gamma[i] = m_c3[i] * z[i];
-        }
         self.sync_prediction();
         Ok(())
     }
@@ -349,16 +343,30 @@ impl Controller {
         // Nyquist), the prediction over it, and afterwards the nominal prediction again.
         let c = Coeffs::new(&self.robot, &self.gains, dt, self.options.rejection)
             .unwrap_or(self.coeffs);
-        let implicit = self.options.observer == ObserverKind::Implicit;
         self.state.pred = c.prediction(&self.state);
-        let inp = Inputs {
-            y,
-            p: pos_ref,
-            v: vel_ref,
-            a: acc_ref,
-        };
-        kernel::step(implicit, self.simd, &c, &mut self.state, &inp);
+        self.run(Some(&c), y, pos_ref, vel_ref, acc_ref);
         Ok(self.finish(true))
+    }
+
+    /// The kernel over the nominal period, or over another one with its constants `other`.
+    #[inline]
+    fn run(
+        &mut self,
+        other: Option<&Coeffs>,
+        y: &Vector3<f64>,
+        p: &Vector3<f64>,
+        v: &Vector3<f64>,
+        a: &Vector3<f64>,
+    ) {
+        let implicit = self.options.observer == ObserverKind::Implicit;
+        let c = other.unwrap_or(&self.coeffs);
+        kernel::step(
+            implicit,
+            self.simd,
+            c,
+            &mut self.state,
+            &Inputs { y, p, v, a },
+        );
     }
 
     /// After the kernel: shaping, and the prediction recomputed when the output was changed
@@ -407,14 +415,7 @@ impl Controller {
         vel_ref: &Vector3<f64>,
         acc_ref: &Vector3<f64>,
     ) -> Vector3<f64> {
-        let implicit = self.options.observer == ObserverKind::Implicit;
-        let inp = Inputs {
-            y,
-            p: pos_ref,
-            v: vel_ref,
-            a: acc_ref,
-        };
-        kernel::step(implicit, self.simd, &self.coeffs, &mut self.state, &inp);
+        self.run(None, y, pos_ref, vel_ref, acc_ref);
         self.finish(false)
     }
 
@@ -501,7 +502,7 @@ impl Controller {
     }
     /// Disturbance estimate Gamma_hat of the last step (N, N, N m).
     pub fn disturbance(&self) -> Vector3<f64> {
-        axes(&self.state.gamma)
+        Vector3::from_fn(|i, _| self.coeffs.mc3[i] * self.state.yf[i])
     }
     /// Butterworth output of the last step (dimensionless).
     pub fn filter_output(&self) -> Vector3<f64> {

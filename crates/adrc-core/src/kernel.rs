@@ -18,6 +18,7 @@ use crate::butterworth::Biquad;
 use crate::controller::Gains;
 use crate::error::Result;
 use crate::model::Robot;
+use crate::observer::Interval;
 
 /// Number of lanes: the three axes and one padding lane that stays at zero.
 pub(crate) const LANES: usize = 4;
@@ -99,18 +100,14 @@ impl Coeffs {
         let m = lanes(&m3);
         let mu = lanes(&mu3);
         let b = lane(&|i| 1.0 / m3[i]);
-        let inv_g = lane(&|i| 1.0 / (1.0 + mu3[i] / m3[i] * dt));
-        // A C3 so small that h underflows (or 1/h overflows) acts as C3 = 0.
-        let h = lane(&|i| {
-            let h = o.c3[i] * dt * dt * inv_g[i];
-            if h > 0.0 && (1.0 / h).is_finite() {
-                h
-            } else {
-                0.0
-            }
-        });
-        let inv_h = lane(&|i| if h[i] > 0.0 { 1.0 / h[i] } else { 0.0 });
-        let inv_a = lane(&|i| 1.0 / (1.0 + o.c1[i] * dt + o.c2[i] * dt * dt * inv_g[i]));
+        // The implicit solve's constants, as the standalone observer has them.
+        let iv = Interval::new(&mu3.component_div(&m3), o, dt);
+        let (inv_g, h, inv_h, inv_a) = (
+            lanes(&iv.inv_g),
+            lanes(&iv.h),
+            lanes(&iv.inv_h),
+            lanes(&iv.inv_big_a),
+        );
         let alpha = lane(&|i| dt * inv_g[i]);
         let beta = lane(&|i| dt * dt * b[i] * inv_g[i]);
         let ce = lane(&|i| dt * o.c2[i] * inv_g[i]);
@@ -153,6 +150,17 @@ impl Coeffs {
         })
     }
 
+    /// The filter coefficients of axis `i`.
+    pub(crate) fn biquad(&self, i: usize) -> Biquad {
+        Biquad {
+            b0: self.b0[i],
+            b1: self.b1[i],
+            b2: self.b2[i],
+            a1: self.a1[i],
+            a2: self.a2[i],
+        }
+    }
+
     /// The implicit observer's prediction of the next measurement, `x1 + alpha x2 + beta tau`.
     #[inline]
     pub(crate) fn prediction(&self, st: &State) -> Lanes {
@@ -180,10 +188,8 @@ pub(crate) struct State {
     pub z2: Lanes,
     /// Force applied over the current period (N, N, N m).
     pub tau: Lanes,
-    /// Filter output of the last step.
+    /// Filter output of the last step (the disturbance estimate is `M C3 yf`).
     pub yf: Lanes,
-    /// Disturbance estimate `M C3 yf` of the last step (N, N, N m).
-    pub gamma: Lanes,
     /// Implicit observer: prediction of the next measurement over the nominal period.
     pub pred: Lanes,
 }
@@ -328,7 +334,6 @@ fn filter_and_law(c: &Coeffs, st: &mut State, inp: &Inputs) -> (V, V) {
     let f = V(c.m) * a + V(c.mk2) * v - V(c.mk1) * (y - p);
     st.tau = (V(c.kappa) * V(st.x2) + f - V(c.mc3r) * yf).0;
     st.yf = yf.0;
-    st.gamma = (V(c.mc3) * yf).0;
     (f, z1)
 }
 
@@ -542,7 +547,7 @@ mod tests {
         }
         let st = c.state;
         for v in [
-            st.x1, st.x2, st.e, st.s, st.z1, st.z2, st.tau, st.yf, st.gamma, st.pred,
+            st.x1, st.x2, st.e, st.s, st.z1, st.z2, st.tau, st.yf, st.pred,
         ] {
             for x in v {
                 assert!(

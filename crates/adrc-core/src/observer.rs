@@ -95,16 +95,17 @@ impl ObserverGains {
 /// The per-period constants of the implicit form (section 4.1) for one sample interval:
 /// `g = 1 + a dt`, `A`, `h = C3 dt² / g`, and the reciprocals the step multiplies by.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Interval {
-    dt: f64,
-    inv_g: Vector3<f64>,
-    inv_big_a: Vector3<f64>,
-    h: Vector3<f64>,
-    inv_h: Vector3<f64>,
+pub(crate) struct Interval {
+    pub dt: f64,
+    pub inv_g: Vector3<f64>,
+    pub inv_big_a: Vector3<f64>,
+    pub h: Vector3<f64>,
+    pub inv_h: Vector3<f64>,
 }
 
 impl Interval {
-    fn new(a: &Vector3<f64>, gains: &ObserverGains, dt: f64) -> Self {
+    /// The constants for the decay rates `a = mu / M` (1/s) at interval `dt` (s).
+    pub(crate) fn new(a: &Vector3<f64>, gains: &ObserverGains, dt: f64) -> Self {
         let g = a.map(|ai| 1.0 + ai * dt);
         let big_a = Vector3::from_fn(|i, _| 1.0 + gains.c1[i] * dt + gains.c2[i] * dt * dt / g[i]);
         // A C3 so small that h underflows (or 1/h overflows) acts as C3 = 0.

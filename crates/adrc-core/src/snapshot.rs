@@ -99,10 +99,13 @@ impl Controller {
         ]);
         let st = &self.state;
         for v in [
-            &st.x1, &st.x2, &st.e, &st.s, &st.pred, &st.z1, &st.z2, &st.tau, &st.gamma, &st.yf,
+            &st.x1, &st.x2, &st.e, &st.s, &st.pred, &st.z1, &st.z2, &st.tau,
         ] {
             push_lanes(&mut out, v);
         }
+        // Gamma_hat = M C3 yf is derived; stored for readers, checked on restore.
+        push(&mut out, &self.disturbance());
+        push_lanes(&mut out, &st.yf);
         out.extend_from_slice(&[
             self.t_last,
             self.pending,
@@ -210,8 +213,14 @@ impl Controller {
         c.state.z1 = lanes(&z1);
         c.state.z2 = lanes(&z2);
         c.state.tau = lanes(&tau_prev);
-        c.state.gamma = lanes(&gamma_hat);
         c.state.yf = lanes(&filter_output);
+        if c.disturbance() != gamma_hat {
+            return Err(AdrcError::OutOfRange {
+                name: "state",
+                expected: "a disturbance estimate equal to M C3 times the filter output".into(),
+                value: (c.disturbance() - gamma_hat).amax(),
+            });
+        }
         c.t_last = t_last;
         c.pending = pending;
         c.status = status as u32;

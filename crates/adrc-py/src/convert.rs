@@ -144,29 +144,22 @@ fn raw_f64_vector<const N: usize>(obj: &Bound<'_, PyAny>) -> Option<[f64; N]> {
 }
 
 /// The common case of a sequence: an exact `tuple` or `list` of `N` exact Python floats.
-fn raw_float_sequence<const N: usize>(obj: &Bound<'_, PyAny>) -> Option<[f64; N]> {
-    let mut out = [0.0; N];
-    let fill = |item: Bound<'_, PyAny>, o: &mut f64| -> Option<()> {
-        *o = item.cast_exact::<PyFloat>().ok()?.value();
-        Some(())
-    };
-    if let Ok(t) = obj.cast_exact::<PyTuple>() {
-        if t.len() != N {
+fn raw_float_sequence<'py, const N: usize>(obj: &Bound<'py, PyAny>) -> Option<[f64; N]> {
+    let read = |len: usize, item: &dyn Fn(usize) -> PyResult<Bound<'py, PyAny>>| {
+        if len != N {
             return None;
         }
+        let mut out = [0.0; N];
         for (i, o) in out.iter_mut().enumerate() {
-            fill(t.get_item(i).ok()?, o)?;
+            *o = item(i).ok()?.cast_exact::<PyFloat>().ok()?.value();
         }
-        return Some(out);
+        Some(out)
+    };
+    if let Ok(t) = obj.cast_exact::<PyTuple>() {
+        return read(t.len(), &|i| t.get_item(i));
     }
     let l = obj.cast_exact::<PyList>().ok()?;
-    if l.len() != N {
-        return None;
-    }
-    for (i, o) in out.iter_mut().enumerate() {
-        fill(l.get_item(i).ok()?, o)?;
-    }
-    Some(out)
+    read(l.len(), &|i| l.get_item(i))
 }
 
 /// `N` floats (NaN and infinities allowed) from a 1-D numpy array or a sequence of numbers.
