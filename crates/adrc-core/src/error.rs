@@ -31,6 +31,9 @@ pub enum AdrcError {
         expected: String,
         got: String,
     },
+    /// A buffer the call needs does not fit in memory.
+    #[error("{name} needs {bytes:.3e} bytes, more than can be allocated")]
+    OutOfMemory { name: &'static str, bytes: f64 },
     /// An option name is not one of the known ones.
     #[error("{name} must be one of {expected}, got {got:?}")]
     UnknownOption {
@@ -97,6 +100,28 @@ pub const DT_RANGE: (f64, f64) = (1e-7, 10.0);
 pub fn period(name: &'static str, dt: f64) -> Result<f64> {
     positive(name, dt)?;
     within(name, dt, DT_RANGE.0, DT_RANGE.1, "s")
+}
+
+/// A pose, velocity or acceleration (m, rad, s): finite and within [`MAX_SIGNAL`] per axis.
+///
+/// # Errors
+/// [`AdrcError::NonFinite`] or [`AdrcError::OutOfRange`] naming the argument.
+pub fn signal3(name: &'static str, v: &[f64; 3]) -> Result<nalgebra::Vector3<f64>> {
+    for &x in v {
+        within(name, x, -MAX_SIGNAL, MAX_SIGNAL, "(m, rad, s)")?;
+    }
+    Ok((*v).into())
+}
+
+/// A generalized force (N, N, N m): finite and within [`MAX_GAIN`] per axis.
+///
+/// # Errors
+/// [`AdrcError::NonFinite`] or [`AdrcError::OutOfRange`] naming the argument.
+pub fn force3(name: &'static str, v: &[f64; 3]) -> Result<nalgebra::Vector3<f64>> {
+    for &x in v {
+        within(name, x, -MAX_GAIN, MAX_GAIN, "(N, N, N m)")?;
+    }
+    Ok((*v).into())
 }
 
 /// Applies `check` to each component of a 3-vector.

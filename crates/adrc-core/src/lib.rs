@@ -20,42 +20,35 @@
 //! # Ok::<(), adrc_core::AdrcError>(())
 //! ```
 
-pub mod butterworth;
-pub mod contact;
-pub mod controller;
+//! ## Layout
+//!
+//! Layers, each using only those above it: [`error`], [`num`] and [`rng`] (shared helpers);
+//! [`model`] (the robot, kinematics); [`control`] (controllers, behind [`Control`]) and
+//! [`plant`] (plants, behind [`Plant`]), which do not use each other; [`sim`] (closed loop and
+//! Monte-Carlo, generic over both). `docs/architecture.md` has the map.
+
+pub mod control;
 pub mod error;
-pub mod faults;
-pub mod integrator;
-mod kernel;
-pub mod kinematics;
 pub mod model;
-pub mod montecarlo;
-pub mod motor;
-pub mod observer;
+pub mod num;
 pub mod plant;
 pub mod rng;
-pub mod sensors;
-pub mod shaping;
 pub mod sim;
-pub mod snapshot;
-pub mod wheeled;
 
-pub use butterworth::{Biquad, Butterworth3};
-pub use contact::{Contact, WheelGeometry};
-pub use controller::{Controller, ControllerOptions, Gains};
-pub use error::{AdrcError, Result};
-pub use faults::{status, FaultPolicy};
-pub use integrator::Integrator;
-pub use kinematics::{body_to_world, rotation, world_to_body, Kinematics, WHEEL_NAMES};
-pub use model::{Robot, Uncertainty};
-pub use montecarlo::{
-    monte_carlo, run_trial, trial_seed, Move, Noisy, Randomization, TrialMetrics,
+pub use control::{
+    status, Biquad, Butterworth3, Control, Controller, ControllerOptions, FaultPolicy, Gains,
+    Observer, ObserverGains, ObserverKind, Shaper,
 };
-pub use motor::{Motor, MotorDatasheet};
-pub use observer::{sign, Observer, ObserverGains, ObserverKind};
-pub use plant::{Disturbance, PaperPlant, PaperPlantConfig, Plant, WheelSignals};
+pub use error::{AdrcError, Result};
+pub use model::{body_to_world, rotation, world_to_body, Kinematics, Robot, Uncertainty, WHEEL_NAMES};
+pub use num::sign;
+pub use plant::{
+    AnyPlant, Contact, Disturbance, EquivalentModel, Integrator, Motor, MotorDatasheet,
+    Multipliers, Noisy, PaperPlant, PaperPlantConfig, Plant, PoseSource, SensorState, Sensors,
+    WheelGeometry, WheelSignals, WheeledPlant, WheeledPlantConfig,
+};
 pub use rng::{Rng, SplitMix64};
-pub use sensors::{PoseSource, SensorState, Sensors};
-pub use shaping::Shaper;
-pub use sim::{simulate, simulate_with, Reference, SimResult};
-pub use wheeled::{EquivalentModel, Multipliers, WheeledPlant, WheeledPlantConfig};
+pub use sim::{
+    monte_carlo, monte_carlo_randomized, run_trial, simulate, simulate_with, trial_seed, Move,
+    Randomization, Reference, SimResult, TrialMetrics,
+};

@@ -290,9 +290,9 @@ proptest! {
             substeps,
         };
         if let Ok(mut p) = PaperPlant::new(&r, config, dt) {
-            for k in 0..3 {
-                let _ = p.lumped_disturbance(k, &Vector3::from(wn));
-                p.advance(k, &Vector3::from(zeta));
+            for _ in 0..3 {
+                let _ = p.lumped_disturbance(&Vector3::from(wn));
+                p.advance(&Vector3::from(zeta));
             }
         }
     }
@@ -433,9 +433,9 @@ proptest! {
             PaperPlantConfig { uncertainty: u, disturbance: d, integrator: integ, substeps };
         let Ok(mut p) = PaperPlant::new(&r, config, dt) else { return Ok(()) };
         p.reset(&Vector3::zeros(), &Vector3::zeros());
-        for k in 0..3 {
-            let g = p.lumped_disturbance(k, &tau);
-            p.advance(k, &tau);
+        for _ in 0..3 {
+            let g = p.lumped_disturbance(&tau);
+            p.advance(&tau);
             let all = flat(&[g, p.pose(), p.velocity()]);
             prop_assert!(all_finite(&all), "PaperPlant with dt {dt}, {r:?}: {all:?}");
         }
@@ -484,7 +484,7 @@ proptest! {
         p.reset(&Vector3::zeros(), &v0);
         let mut bound = v0.abs();
         for (k, tau) in taus.iter().enumerate() {
-            p.advance(k, tau);
+            p.advance(tau);
             bound += dt * tau.abs().component_div(&m_true);
             let v = p.velocity();
             prop_assert!(all_finite(p.pose().as_slice()) && all_finite(v.as_slice()),
@@ -617,8 +617,8 @@ fn accepted_stiff_paper_plant_stays_finite() {
     };
     if let Ok(mut p) = PaperPlant::new(&r, config, 1e-2) {
         p.reset(&Vector3::zeros(), &Vector3::new(1.0, 0.0, 0.0));
-        for k in 0..100 {
-            p.advance(k, &Vector3::new(1.0, 0.0, 0.0));
+        for _ in 0..100 {
+            p.advance(&Vector3::new(1.0, 0.0, 0.0));
         }
         assert!(all_finite(p.pose().as_slice()), "pose {:?}", p.pose());
     }

@@ -94,9 +94,9 @@ proptest! {
         let z = Vector3::zeros();
         c.reset(&z, &z);
         p.reset(&z, &z);
-        for k in 0..30_000 {
+        for _ in 0..30_000 {
             let tau = c.step(&p.pose(), &z, &z, &z);
-            p.advance(k, &tau);
+            p.advance(&tau);
         }
         prop_assert!(p.pose().norm() < 1e-6, "{}", p.pose());
         prop_assert!((c.disturbance() - delta).norm() < 1e-6 * (1.0 + delta.norm()));

@@ -64,8 +64,8 @@ fn controller_and_plant_steps_do_not_allocate() {
                 c.set_shaping([200.0; 3], [1e4; 3]).unwrap();
                 for k in 0..10_000 {
                     let tau = c.step(&p.pose(), &target, &z, &z);
-                    sum += p.lumped_disturbance(k, &tau)[0];
-                    p.advance(k, &tau);
+                    sum += p.lumped_disturbance(&tau)[0];
+                    p.advance(&tau);
                     // The guarded path: dropouts, jittering timestamps (clamped or not).
                     let mut y = p.pose();
                     if k % 7 == 0 {

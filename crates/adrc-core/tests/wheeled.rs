@@ -210,6 +210,7 @@ struct NoSlipPlant {
     gyro: f64,
     q: Vector3<f64>,
     qd: Vector3<f64>,
+    k: u64,
 }
 
 impl NoSlipPlant {
@@ -224,9 +225,16 @@ impl NoSlipPlant {
 }
 
 impl Plant for NoSlipPlant {
+    fn dt(&self) -> f64 {
+        DT
+    }
+    fn periods(&self) -> u64 {
+        self.k
+    }
     fn reset(&mut self, q0: &Vector3<f64>, v0: &Vector3<f64>) {
         self.q = *q0;
         self.qd = *v0;
+        self.k = 0;
     }
     fn pose(&self) -> Vector3<f64> {
         self.q
@@ -234,10 +242,11 @@ impl Plant for NoSlipPlant {
     fn velocity(&self) -> Vector3<f64> {
         self.qd
     }
-    fn lumped_disturbance(&self, _k: usize, _tau: &Vector3<f64>) -> Vector3<f64> {
+    fn lumped_disturbance(&self, _tau: &Vector3<f64>) -> Vector3<f64> {
         Vector3::zeros()
     }
-    fn advance(&mut self, _k: usize, tau: &Vector3<f64>) -> Vector3<f64> {
+    fn advance(&mut self, tau: &Vector3<f64>) -> Vector3<f64> {
+        self.k += 1;
         let n = 20;
         let h = DT / n as f64;
         for _ in 0..n {
@@ -286,6 +295,7 @@ fn no_slip_limit_while_turning_has_the_gyroscopic_wheel_term() {
         gyro: m_eq[0] - robot.mass(),
         q: Vector3::zeros(),
         qd: Vector3::zeros(),
+        k: 0,
     };
     let exact = simulate(&c, &mut ns, &r, None).unwrap().pose;
     ns.gyro = 0.0;
@@ -352,8 +362,8 @@ fn top_speed_under_the_voltage_limit() {
         let mut p = WheeledPlant::new(&robot, cfg, DT).unwrap();
         let tau = Vector3::new(1e4, 0.0, 0.0);
         let mut applied = Vector3::zeros();
-        for k in 0..1500 {
-            applied = p.advance(k, &tau);
+        for _ in 0..1500 {
+            applied = p.advance(&tau);
         }
         let s = p.wheel_signals().unwrap();
         assert!(s.voltage.iter().all(|&x| x == vb));
@@ -377,8 +387,8 @@ fn push(a: f64, dir: [f64; 2], periods: usize) -> (WheeledPlant, Vec<[f64; 4]>) 
     let m_eq = p.equivalent_model().inertia[0];
     let tau = Vector3::new(m_eq * a * dir[0], m_eq * a * dir[1], 0.0);
     let mut slips = vec![];
-    for k in 0..periods {
-        p.advance(k, &tau);
+    for _ in 0..periods {
+        p.advance(&tau);
         slips.push(p.slip());
     }
     (p, slips)
@@ -530,9 +540,9 @@ fn pose_noise_statistics() {
     let mut sq = [0.0f64; 3];
     let mut first = vec![];
     for k in 0..n {
-        let e = p.measure(k) - p.pose();
+        let e = p.measure() - p.pose();
         if k < 5 {
-            first.push(p.measure(k));
+            first.push(p.measure());
         }
         for i in 0..3 {
             sum[i] += e[i];
@@ -557,14 +567,14 @@ fn pose_noise_statistics() {
     }
     // Same seed after reset: the same noise.
     p.reset(&Vector3::new(0.5, -0.3, 0.2), &Vector3::zeros());
-    for (k, y) in first.iter().enumerate() {
-        assert_eq!(p.measure(k), *y);
+    for (_, y) in first.iter().enumerate() {
+        assert_eq!(p.measure(), *y);
         p.advance_voltages(&[0.0; 4]);
     }
     // Another seed: different noise.
     let mut other = WheeledPlant::new(&robot, WheeledPlantConfig { seed: 1, ..cfg }, DT).unwrap();
     other.reset(&Vector3::new(0.5, -0.3, 0.2), &Vector3::zeros());
-    assert_ne!(other.measure(0), first[0]);
+    assert_ne!(other.measure(), first[0]);
 }
 
 /// The measurement of period k is the exact pose of period k - delay (the first one before).
@@ -580,9 +590,9 @@ fn measurement_delay() {
     };
     let mut p = WheeledPlant::new(&robot, cfg, DT).unwrap();
     let mut poses = vec![];
-    for k in 0..50 {
+    for k in 0..50usize {
         poses.push(p.pose());
-        let y = p.measure(k);
+        let y = p.measure();
         assert_eq!(y, poses[k.saturating_sub(4)], "period {k}");
         p.advance_voltages(&[4.0, 3.0, 2.0, 1.0]);
     }
@@ -606,10 +616,10 @@ fn odometry_follows_without_slip_and_drifts_with_slip() {
             ..WheeledPlantConfig::default()
         };
         let mut p = WheeledPlant::new(&robot, cfg, DT).unwrap();
-        for k in 0..1000 {
-            p.advance(k, &Vector3::new(2.0, -1.0, 0.05));
+        for _ in 0..1000 {
+            p.advance(&Vector3::new(2.0, -1.0, 0.05));
         }
-        let err = p.measure(1000) - p.pose();
+        let err = p.measure() - p.pose();
         assert!(
             err.norm() < 1e-4 * p.pose().norm().max(1.0),
             "{source:?} {err:?}"
@@ -627,10 +637,10 @@ fn odometry_follows_without_slip_and_drifts_with_slip() {
     let mut p = WheeledPlant::new(&robot, cfg, DT).unwrap();
     let a = 1.5 * c.friction * c.gravity / SQRT_2;
     let tau = Vector3::new(p.equivalent_model().inertia[0] * a, 0.0, 0.0);
-    for k in 0..50 {
-        p.advance(k, &tau);
+    for _ in 0..50 {
+        p.advance(&tau);
     }
-    assert!(p.measure(50)[0] > 1.2 * p.pose()[0]);
+    assert!(p.measure()[0] > 1.2 * p.pose()[0]);
 }
 
 /// Gamma = M qdd + mu qd - tau_applied with the nominal M and mu: under a steady push without
@@ -653,10 +663,10 @@ fn lumped_disturbance_is_the_nominal_residual() {
     let m_eq = p.equivalent_model().inertia[0];
     let f = 6.0;
     let tau = Vector3::new(f, 0.0, 0.0);
-    for k in 0..200 {
-        p.advance(k, &tau);
+    for _ in 0..200 {
+        p.advance(&tau);
     }
-    let g = p.lumped_disturbance(200, &tau);
+    let g = p.lumped_disturbance(&tau);
     let expected = (robot.inertia()[0] / m_eq - 1.0) * f + robot.friction()[0] * p.velocity()[0];
     assert!(
         (g[0] - expected).abs() < 1e-3 * expected.abs(),
@@ -826,9 +836,9 @@ fn multipliers_change_the_true_plant_only() {
     let m_b = b.equivalent_model().inertia[0];
     assert!((m_b - m_a - 0.2 * robot.mass()).abs() < 1e-12);
     let tau = Vector3::new(3.0, 0.0, 0.0);
-    for k in 0..100 {
-        a.advance(k, &tau);
-        b.advance(k, &tau);
+    for _ in 0..100 {
+        a.advance(&tau);
+        b.advance(&tau);
     }
     let ratio = b.velocity()[0] / a.velocity()[0];
     assert!((ratio - m_a / m_b).abs() < 2e-3, "{ratio} vs {}", m_a / m_b);
@@ -858,11 +868,11 @@ fn advance_and_measure_do_not_allocate() {
         let z = Vector3::zeros();
         let before = allocations();
         let mut sum = 0.0;
-        for k in 0..5_000 {
-            let y = p.measure(k);
+        for _ in 0..5_000 {
+            let y = p.measure();
             let tau = c.step(&y, &target, &z, &z);
-            sum += p.lumped_disturbance(k, &tau)[0];
-            let applied = p.advance(k, &tau);
+            sum += p.lumped_disturbance(&tau)[0];
+            let applied = p.advance(&tau);
             if applied != tau {
                 c.set_applied_force(&applied);
             }
@@ -892,10 +902,10 @@ fn cost_of_advance() {
         let z = Vector3::zeros();
         let n = 100_000;
         let t0 = std::time::Instant::now();
-        for k in 0..n {
-            let y = p.measure(k);
+        for _ in 0..n {
+            let y = p.measure();
             let tau = c.step(&y, &target, &z, &z);
-            let applied = p.advance(k, &tau);
+            let applied = p.advance(&tau);
             if applied != tau {
                 c.set_applied_force(&applied);
             }
@@ -916,10 +926,10 @@ fn non_finite_inputs_do_not_panic() {
     let mut p = WheeledPlant::new(&robot, WheeledPlantConfig::default(), DT).unwrap();
     p.advance_voltages(&[f64::INFINITY, f64::NEG_INFINITY, 0.0, 1.0]);
     assert_eq!(p.wheel_signals().unwrap().voltage, [12.0, -12.0, 0.0, 1.0]);
-    for k in 0..5 {
-        p.advance(k, &Vector3::new(f64::NAN, 0.0, f64::INFINITY));
-        let _ = p.measure(k);
-        let _ = p.lumped_disturbance(k, &Vector3::repeat(f64::NAN));
+    for _ in 0..5 {
+        p.advance(&Vector3::new(f64::NAN, 0.0, f64::INFINITY));
+        let _ = p.measure();
+        let _ = p.lumped_disturbance(&Vector3::repeat(f64::NAN));
     }
     assert!(p.pose()[0].is_nan());
     p.reset(&Vector3::zeros(), &Vector3::zeros());

@@ -1,26 +1,41 @@
 //! `Disturbance`, `PaperPlant` and the closed-loop `simulate`.
 
 use adrc_core::{
-    Controller, Disturbance, Integrator, PaperPlant, PaperPlantConfig, Plant, Reference, Robot,
-    Uncertainty,
+    AnyPlant, Controller, Disturbance, Integrator, PaperPlant, PaperPlantConfig, Plant, Reference,
+    Robot, Uncertainty,
 };
-use nalgebra::Vector3;
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::args::{n, Count, Flag, Obj, PerAxis, Real, Rows3, Text, Vec3, Wraps};
 use crate::control::PyController;
-use crate::convert::{
-    array, array_n3, class_arg, count_or, per_axis, rows3, scalar, vec3_or, vec_n, Given,
-};
-use crate::errors::{core, InvalidParameterError};
+use crate::convert::{array, array_n3, type_name};
+use crate::errors::{core, in_use, type_error};
 use crate::types::PyRobot;
+use crate::wheeled::PyWheeledPlant;
 
 /// External disturbance delta(t) (N, N, N m).
 #[pyclass(name = "Disturbance", module = "mecanum_adrc._core", frozen)]
 #[derive(Clone)]
 pub struct PyDisturbance {
     pub inner: Disturbance,
+}
+
+impl PyDisturbance {
+    /// Validated in the core.
+    fn checked(inner: Disturbance) -> PyResult<Self> {
+        core(inner.validate())?;
+        Ok(Self { inner })
+    }
+}
+
+impl Wraps for PyDisturbance {
+    type Inner = Disturbance;
+    const WHAT: &'static str = "a Disturbance";
+    fn inner(&self) -> &Disturbance {
+        &self.inner
+    }
 }
 
 #[pymethods]
@@ -34,52 +49,36 @@ impl PyDisturbance {
     }
     /// A constant force `value` (N, N, N m).
     #[staticmethod]
-    fn constant(value: &Bound<'_, PyAny>) -> PyResult<Self> {
-        Ok(Self {
-            inner: Disturbance::Constant(per_axis(value, "value")?.into()),
-        })
+    fn constant(value: PerAxis<n::value>) -> PyResult<Self> {
+        Self::checked(Disturbance::Constant(value.0.into()))
     }
     /// `value` (N, N, N m) from `time` (s) on, zero before.
     #[staticmethod]
-    fn step(time: &Bound<'_, PyAny>, value: &Bound<'_, PyAny>) -> PyResult<Self> {
-        Ok(Self {
-            inner: Disturbance::Step {
-                time: scalar(time, "time")?,
-                value: per_axis(value, "value")?.into(),
-            },
+    fn step(time: Real<n::t>, value: PerAxis<n::value>) -> PyResult<Self> {
+        Self::checked(Disturbance::Step {
+            time: time.0,
+            value: value.0.into(),
         })
     }
     /// `amplitude * sin(omega t + phase)` per axis (N; rad/s; rad).
     #[staticmethod]
-    #[pyo3(signature = (amplitude, omega, phase=None))]
+    #[pyo3(signature = (amplitude, omega, phase=PerAxis::of([0.0; 3])),
+        text_signature = "(amplitude, omega, phase=0.0)")]
     fn sine(
-        amplitude: &Bound<'_, PyAny>,
-        omega: &Bound<'_, PyAny>,
-        phase: Option<&Bound<'_, PyAny>>,
+        amplitude: PerAxis<n::amplitude>,
+        omega: PerAxis<n::omega>,
+        phase: PerAxis<n::phase>,
     ) -> PyResult<Self> {
-        let phase = match phase {
-            Some(p) if !p.is_none() => per_axis(p, "phase")?,
-            _ => [0.0; 3],
-        };
-        Ok(Self {
-            inner: Disturbance::Sine {
-                amplitude: per_axis(amplitude, "amplitude")?.into(),
-                omega: per_axis(omega, "omega")?.into(),
-                phase: phase.into(),
-            },
+        Self::checked(Disturbance::Sine {
+            amplitude: amplitude.0.into(),
+            omega: omega.0.into(),
+            phase: phase.0.into(),
         })
     }
     /// Row k of an (N, 3) array held over control period k; the last row after the end.
     #[staticmethod]
-    fn samples(py: Python<'_>, values: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let flat = rows3(py, values, "values")?;
-        let rows = flat
-            .chunks_exact(3)
-            .map(|c| Vector3::new(c[0], c[1], c[2]))
-            .collect();
-        Ok(Self {
-            inner: Disturbance::Samples(rows),
-        })
+    fn samples(values: Rows3<n::values>) -> PyResult<Self> {
+        Self::checked(core(Disturbance::samples(&values.0))?)
     }
 
     /// Kind name: none, constant, step, sine or samples.
@@ -95,16 +94,15 @@ impl PyDisturbance {
     }
 
     /// delta (N, N, N m) at time `t` (s) in control period `k`.
-    #[pyo3(signature = (t, k=None))]
+    #[pyo3(signature = (t, k=Count::of(0)), text_signature = "($self, t, k=0)")]
     fn at<'py>(
         &self,
         py: Python<'py>,
-        t: &Bound<'py, PyAny>,
-        k: Option<&Bound<'py, PyAny>>,
+        t: Real<n::t>,
+        k: Count<n::k>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let t = scalar(t, "t")?;
-        let k = count_or(k, "k", 0, u32::MAX as u64)? as usize;
-        Ok(array(py, self.inner.at(k, t).as_slice()))
+        let k = usize::try_from(k.0).unwrap_or(usize::MAX);
+        Ok(array(py, self.inner.at(k, t.0).as_slice()))
     }
 
     fn __repr__(&self) -> String {
@@ -116,189 +114,196 @@ impl PyDisturbance {
 #[pyclass(name = "PaperPlant", module = "mecanum_adrc._core")]
 #[derive(Clone)]
 pub struct PyPaperPlant {
-    pub(crate) robot: Robot,
-    pub(crate) inner: PaperPlant,
-    pub(crate) dt: f64,
-    k: usize,
+    pub inner: PaperPlant,
 }
 
-#[pymethods]
-impl PyPaperPlant {
-    #[new]
-    #[pyo3(signature = (robot=None, *, dt=Given::Absent, mass_error=None, friction_error=None,
-        disturbance=None, integrator=Given::Absent, substeps=Given::Absent),
-        text_signature = "(robot=None, *, dt=0.001, mass_error=None, friction_error=None, \
-        disturbance=None, integrator='rk4', substeps=10)")]
-    fn new(
-        robot: Option<&Bound<'_, PyAny>>,
-        dt: Given<'_>,
-        mass_error: Option<&Bound<'_, PyAny>>,
-        friction_error: Option<&Bound<'_, PyAny>>,
-        disturbance: Option<&Bound<'_, PyAny>>,
-        integrator: Given<'_>,
-        substeps: Given<'_>,
-    ) -> PyResult<Self> {
-        let robot =
-            class_arg::<PyRobot>(robot, "robot", "a Robot")?.map_or_else(Robot::paper, |r| r.inner);
-        let dt = dt.scalar("dt", 1e-3)?;
-        let dm = vec3_or(mass_error, "mass_error", [0.0; 3])?;
-        let dmu = vec3_or(friction_error, "friction_error", [0.0; 3])?;
-        let disturbance = class_arg::<PyDisturbance>(disturbance, "disturbance", "a Disturbance")?;
-        let integrator =
-            integrator.string("integrator", "'rk4' or 'semi_implicit_euler'", "rk4")?;
-        let substeps = match substeps {
-            Given::Absent => 10,
-            Given::Obj(o) if o.is_none() => {
-                return Err(crate::errors::type_error("substeps", "an integer", "None"))
+impl Wraps for PyPaperPlant {
+    type Inner = PaperPlant;
+    const WHAT: &'static str = "a PaperPlant";
+    fn inner(&self) -> &PaperPlant {
+        &self.inner
+    }
+}
+
+/// The methods every plant class shares (the core's `Plant` trait), plus the class's own.
+macro_rules! plant_class {
+    ($ty:ident { $($own:tt)* }) => {
+        #[pymethods]
+        impl $ty {
+            /// Pose q0 (m, m, rad) and velocity v0 (m/s, m/s, rad/s); the clock back to 0.
+            #[pyo3(signature = (q0=Vec3::of([0.0; 3]), v0=Vec3::of([0.0; 3])),
+                text_signature = "($self, q0=(0.0, 0.0, 0.0), v0=(0.0, 0.0, 0.0))")]
+            fn reset(&mut self, q0: Vec3<n::q0>, v0: Vec3<n::v0>) -> PyResult<()> {
+                core(adrc_core::error::signal3("q0", &q0.0))?;
+                core(adrc_core::error::signal3("v0", &v0.0))?;
+                self.inner.reset(&q0.v(), &v0.v());
+                Ok(())
             }
-            Given::Obj(o) => count_or(Some(&o), "substeps", 10, 1_000_000)?,
-        };
-        if substeps < 1 {
-            return Err(InvalidParameterError::new_err(
-                "substeps must be >= 1, got 0",
-            ));
+
+            /// One control period with the generalized force `tau` (N, N, N m, world) held;
+            /// returns the force the actuators delivered (differs from tau under saturation).
+            fn advance<'py>(
+                &mut self,
+                py: Python<'py>,
+                tau: Vec3<n::tau>,
+            ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+                let tau = core(adrc_core::error::force3("tau", &tau.0))?;
+                Ok(array(py, self.inner.advance(&tau).as_slice()))
+            }
+
+            /// What the sensors report now (m, m, rad).
+            fn measure<'py>(&mut self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+                array(py, self.inner.measure().as_slice())
+            }
+
+            /// True lumped disturbance Gamma (N, N, N m) now, under `tau`.
+            fn lumped_disturbance<'py>(
+                &self,
+                py: Python<'py>,
+                tau: Vec3<n::tau>,
+            ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+                let tau = core(adrc_core::error::force3("tau", &tau.0))?;
+                Ok(array(py, self.inner.lumped_disturbance(&tau).as_slice()))
+            }
+
+            /// Pose (m, m, rad).
+            #[getter]
+            fn pose<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+                array(py, self.inner.pose().as_slice())
+            }
+            /// Velocity (m/s, m/s, rad/s).
+            #[getter]
+            fn velocity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+                array(py, self.inner.velocity().as_slice())
+            }
+            /// Time since the last reset (s).
+            #[getter]
+            fn time(&self) -> f64 {
+                self.inner.time()
+            }
+            /// Control period (s).
+            #[getter]
+            fn dt(&self) -> f64 {
+                self.inner.dt()
+            }
+            /// The nominal robot.
+            #[getter]
+            fn robot(&self) -> PyRobot {
+                PyRobot {
+                    inner: *self.inner.robot(),
+                }
+            }
+
+            $($own)*
         }
+    };
+}
+pub(crate) use plant_class;
+
+plant_class!(PyPaperPlant {
+    #[new]
+    #[pyo3(signature = (robot=None, *, dt=Real::of(adrc_core::ControllerOptions::DEFAULT_DT),
+        mass_error=Vec3::of([0.0; 3]), friction_error=Vec3::of([0.0; 3]), disturbance=None,
+        integrator=Text::of(PaperPlantConfig::DEFAULT_INTEGRATOR.name()),
+        substeps=Count::of(PaperPlantConfig::DEFAULT_SUBSTEPS as u64)),
+        text_signature = "(robot=None, *, dt=0.001, mass_error=(0.0, 0.0, 0.0), \
+        friction_error=(0.0, 0.0, 0.0), disturbance=None, integrator='rk4', substeps=10)")]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        robot: Option<Obj<PyRobot, n::robot>>,
+        dt: Real<n::dt>,
+        mass_error: Vec3<n::mass_error>,
+        friction_error: Vec3<n::friction_error>,
+        disturbance: Option<Obj<PyDisturbance, n::disturbance>>,
+        integrator: Text<n::integrator>,
+        substeps: Count<n::substeps>,
+    ) -> PyResult<Self> {
+        let robot = robot.map_or_else(Robot::paper, |r| r.0);
         let config = PaperPlantConfig {
-            uncertainty: core(Uncertainty::new(&robot, dm.into(), dmu.into()))?,
-            disturbance: disturbance.map(|d| d.inner).unwrap_or_default(),
-            integrator: core(integrator.parse::<Integrator>())?,
-            substeps: substeps as usize,
+            uncertainty: core(Uncertainty::new(&robot, mass_error.0, friction_error.0))?,
+            disturbance: disturbance.map(|d| d.0).unwrap_or_default(),
+            integrator: core(integrator.0.parse::<Integrator>())?,
+            substeps: usize::try_from(substeps.0).unwrap_or(usize::MAX),
         };
-        let inner = core(PaperPlant::new(&robot, config, dt))?;
-        Ok(Self {
-            robot,
-            inner,
-            dt,
-            k: 0,
-        })
+        let inner = core(PaperPlant::new(&robot, config, dt.0))?;
+        Ok(Self { inner })
     }
 
-    /// Pose q0 (m, m, rad) and velocity v0 (default 0); time back to 0.
-    #[pyo3(signature = (q0=None, v0=None))]
-    fn reset(
-        &mut self,
-        q0: Option<&Bound<'_, PyAny>>,
-        v0: Option<&Bound<'_, PyAny>>,
-    ) -> PyResult<()> {
-        let q0 = vec3_or(q0, "q0", [0.0; 3])?;
-        let v0 = vec3_or(v0, "v0", [0.0; 3])?;
-        self.inner.reset(&q0, &v0);
-        self.k = 0;
-        Ok(())
-    }
-
-    /// Advances one control period with `tau` (N, N, N m) held.
-    fn advance(&mut self, tau: &Bound<'_, PyAny>) -> PyResult<()> {
-        let tau = crate::convert::force3(tau, "tau")?;
-        self.inner.advance(self.k, &tau);
-        self.k += 1;
-        Ok(())
-    }
-
-    /// True lumped disturbance Gamma (N, N, N m) at the current time under `tau`.
-    fn lumped_disturbance<'py>(
-        &self,
-        py: Python<'py>,
-        tau: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let tau = crate::convert::force3(tau, "tau")?;
-        Ok(array(
-            py,
-            self.inner.lumped_disturbance(self.k, &tau).as_slice(),
-        ))
-    }
-
-    #[getter]
-    fn pose<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        array(py, self.inner.pose().as_slice())
-    }
-    #[getter]
-    fn velocity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        array(py, self.inner.velocity().as_slice())
-    }
-    #[getter]
-    fn time(&self) -> f64 {
-        self.k as f64 * self.dt
-    }
-    #[getter]
-    fn dt(&self) -> f64 {
-        self.dt
-    }
-    #[getter]
-    fn robot(&self) -> PyRobot {
-        PyRobot { inner: self.robot }
-    }
+    /// The integrator: 'rk4' or 'semi_implicit_euler'.
     #[getter]
     fn integrator(&self) -> &'static str {
         self.inner.config().integrator.name()
     }
+    /// Sub-steps per control period.
     #[getter]
     fn substeps(&self) -> usize {
         self.inner.config().substeps
+    }
+
+    fn __repr__(&self) -> String {
+        let c = self.inner.config();
+        format!(
+            "PaperPlant(dt={}, disturbance='{}', integrator='{}', substeps={})",
+            self.inner.dt(),
+            c.disturbance.name(),
+            c.integrator.name(),
+            c.substeps
+        )
+    }
+});
+
+/// One of the core's plants, copied out of a `PaperPlant` or a `WheeledPlant`.
+pub struct PlantArg(pub AnyPlant);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for PlantArg {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        if let Ok(p) = obj.cast::<PyPaperPlant>() {
+            let p = p.try_borrow().map_err(|_| in_use("plant"))?;
+            return Ok(Self(AnyPlant::Paper(p.inner.clone())));
+        }
+        if let Ok(p) = obj.cast::<PyWheeledPlant>() {
+            let p = p.try_borrow().map_err(|_| in_use("plant"))?;
+            return Ok(Self(AnyPlant::Wheeled(p.inner.clone())));
+        }
+        Err(type_error(
+            "plant",
+            "a PaperPlant or a WheeledPlant",
+            type_name(&obj),
+        ))
     }
 }
 
 /// Closed-loop simulation (GIL released). Returns a dict of arrays; see `mecanum_adrc.simulate`.
 #[pyfunction]
-#[pyo3(signature = (controller, plant, pos, vel, acc, q0=None, anti_windup=Given::Absent),
+#[pyo3(signature = (controller, plant, pos, vel, acc, q0=None, anti_windup=Flag::of(true)),
     text_signature = "(controller, plant, pos, vel, acc, q0=None, anti_windup=True)")]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
-    controller: &Bound<'py, PyAny>,
-    plant: &Bound<'py, PyAny>,
-    pos: &Bound<'py, PyAny>,
-    vel: &Bound<'py, PyAny>,
-    acc: &Bound<'py, PyAny>,
-    q0: Option<&Bound<'py, PyAny>>,
-    anti_windup: Given<'py>,
+    controller: Obj<PyController, n::controller>,
+    plant: PlantArg,
+    pos: Rows3<n::pos>,
+    vel: Rows3<n::vel>,
+    acc: Rows3<n::acc>,
+    q0: Option<Vec3<n::q0>>,
+    anti_windup: Flag<n::anti_windup>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let ctrl = class_arg::<PyController>(Some(controller), "controller", "a Controller")?
-        .ok_or_else(|| crate::errors::type_error("controller", "a Controller", "None"))?
-        .inner;
-    let anti_windup = anti_windup.flag("anti_windup", true)?;
-    let reference = [
-        rows3(py, pos, "pos")?,
-        rows3(py, vel, "vel")?,
-        rows3(py, acc, "acc")?,
-    ];
-    let q0 = match q0 {
-        Some(q) if !q.is_none() => Some(vec_n::<3>(q, "q0")?),
-        _ => None,
-    };
-    if let Ok(p) = plant.cast::<PyPaperPlant>() {
-        let p = p.borrow();
-        check_dt(&ctrl, p.dt)?;
-        return run(py, &ctrl, p.inner.clone(), reference, q0, anti_windup);
-    }
-    if let Ok(p) = plant.cast::<crate::wheeled::PyWheeledPlant>() {
-        let p = p.borrow();
-        check_dt(&ctrl, p.dt)?;
-        return run(py, &ctrl, p.inner.clone(), reference, q0, anti_windup);
-    }
-    Err(crate::errors::type_error(
-        "plant",
-        "a PaperPlant or a WheeledPlant",
-        plant.get_type().name()?,
-    ))
-}
-
-/// The plant must sample at the controller's period.
-pub fn check_dt(ctrl: &Controller, plant_dt: f64) -> PyResult<()> {
-    let dt = ctrl.options().dt;
-    if (plant_dt - dt).abs() > 1e-12 * dt {
-        return Err(InvalidParameterError::new_err(format!(
-            "plant.dt must equal controller.dt = {dt}, got {plant_dt}"
-        )));
-    }
-    Ok(())
+    run(
+        py,
+        &controller.0,
+        plant.0,
+        [pos.0, vel.0, acc.0],
+        q0.map(|q| q.0),
+        anti_windup.0,
+    )
 }
 
 /// Runs the core simulation without the GIL and packs the result.
-pub fn run<'py, P: Plant + Send>(
+fn run<'py>(
     py: Python<'py>,
     ctrl: &Controller,
-    mut plant: P,
+    mut plant: AnyPlant,
     reference: [Vec<f64>; 3],
     q0: Option<[f64; 3]>,
     anti_windup: bool,

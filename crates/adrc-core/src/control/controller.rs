@@ -3,159 +3,35 @@
 
 use nalgebra::Vector3;
 
-use crate::error::{
-    each3, finite, non_negative, period, positive, within, AdrcError, Result, MAX_GAIN, MAX_SIGNAL,
-};
-use crate::faults::{self, status, FaultPolicy};
-use crate::kernel::{self, axes, lanes, Coeffs, Inputs, State};
+use crate::error::{finite, period, within, AdrcError, Result, MAX_SIGNAL};
+use super::faults::{self, status, FaultPolicy};
+use super::gains::{ControllerOptions, Gains};
+use super::kernel::{self, axes, lanes, Coeffs, Inputs, State};
+use super::observer::ObserverKind;
+use super::shaping::Shaper;
 use crate::model::Robot;
-use crate::observer::{ObserverGains, ObserverKind};
-use crate::shaping::Shaper;
-
-/// Every gain of the scheme, per axis (x, y, theta).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Gains {
-    /// Observer gains C1, C2, C3.
-    pub observer: ObserverGains,
-    /// Butterworth cut-offs w_c (rad/s).
-    pub cutoff: Vector3<f64>,
-    /// Position gain K1 (1/s²).
-    pub k1: Vector3<f64>,
-    /// Velocity gain K2 (1/s).
-    pub k2: Vector3<f64>,
-}
-
-impl Gains {
-    /// Paper cut-offs (17.5, 25, 20) rad/s.
-    pub const PAPER_CUTOFF: [f64; 3] = [17.5, 25.0, 20.0];
-    /// Default closed-loop natural frequency (rad/s), not in the paper.
-    pub const DEFAULT_WN: f64 = 5.0;
-    /// Default closed-loop damping ratio, not in the paper (critically damped).
-    pub const DEFAULT_ZETA: f64 = 1.0;
-
-    /// Validated gains. C1, C2, C3, K1, K2 finite and >= 0; cut-offs finite and > 0.
-    ///
-    /// # Errors
-    /// [`AdrcError`] naming the gain.
-    pub fn new(
-        c1: [f64; 3],
-        c2: [f64; 3],
-        c3: [f64; 3],
-        cutoff: [f64; 3],
-        k1: [f64; 3],
-        k2: [f64; 3],
-    ) -> Result<Self> {
-        for (name, v) in [("k1", k1), ("k2", k2)] {
-            for x in each3(name, v, non_negative)? {
-                within(name, x, 0.0, MAX_GAIN, "")?;
-            }
-        }
-        for x in each3("cutoff", cutoff, positive)? {
-            within("cutoff", x, 1e-9, 1e9, "rad/s")?;
-        }
-        Ok(Self {
-            observer: ObserverGains::new(c1, c2, c3)?,
-            cutoff: cutoff.into(),
-            k1: k1.into(),
-            k2: k2.into(),
-        })
-    }
-
-    /// `K1 = wn²`, `K2 = 2 zeta wn` per axis, with the paper's observer gains and cut-offs.
-    ///
-    /// # Errors
-    /// `wn` not finite and positive, `zeta` negative or non-finite.
-    pub fn from_bandwidth(wn: [f64; 3], zeta: [f64; 3]) -> Result<Self> {
-        for x in each3("wn", wn, positive)? {
-            within("wn", x, 1e-9, 1e6, "rad/s")?;
-        }
-        for x in each3("zeta", zeta, non_negative)? {
-            within("zeta", x, 0.0, 1e6, "")?;
-        }
-        for i in 0..3 {
-            if 2.0 * zeta[i] * wn[i] > MAX_GAIN {
-                return Err(AdrcError::OutOfRange {
-                    name: "zeta",
-                    expected: format!("such that K2 = 2 zeta wn <= {MAX_GAIN:e}"),
-                    value: zeta[i],
-                });
-            }
-        }
-        let wn = Vector3::from(wn);
-        let zeta = Vector3::from(zeta);
-        Ok(Self {
-            observer: ObserverGains::paper(),
-            cutoff: Self::PAPER_CUTOFF.into(),
-            k1: wn.component_mul(&wn),
-            k2: 2.0 * zeta.component_mul(&wn),
-        })
-    }
-
-    /// The paper's observer gains and cut-offs with the default wn = 5 rad/s, zeta = 1.
-    pub fn paper() -> Self {
-        let k = Self::DEFAULT_WN;
-        Self {
-            observer: ObserverGains::paper(),
-            cutoff: Self::PAPER_CUTOFF.into(),
-            k1: Vector3::repeat(k * k),
-            k2: Vector3::repeat(2.0 * Self::DEFAULT_ZETA * k),
-        }
-    }
-}
-
-impl Default for Gains {
-    fn default() -> Self {
-        Self::paper()
-    }
-}
-
-/// Options of a controller besides the gains.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ControllerOptions {
-    /// Control period (s).
-    pub dt: f64,
-    /// Observer discretization.
-    pub observer: ObserverKind,
-    /// Subtract the disturbance estimate (the ADRC term) from the control law.
-    pub rejection: bool,
-}
-
-impl ControllerOptions {
-    /// Default control period: 1 ms (1 kHz).
-    pub const DEFAULT_DT: f64 = 1e-3;
-}
-
-impl Default for ControllerOptions {
-    fn default() -> Self {
-        Self {
-            dt: Self::DEFAULT_DT,
-            observer: ObserverKind::Implicit,
-            rejection: true,
-        }
-    }
-}
 
 /// The full ADRC loop for the three axes. `step` never allocates and cannot fail.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Controller {
-    pub(crate) robot: Robot,
-    pub(crate) gains: Gains,
-    pub(crate) options: ControllerOptions,
-    pub(crate) policy: FaultPolicy,
+    pub(super) robot: Robot,
+    pub(super) gains: Gains,
+    pub(super) options: ControllerOptions,
+    pub(super) policy: FaultPolicy,
     /// Kernel constants of the nominal period.
-    pub(crate) coeffs: Coeffs,
+    pub(super) coeffs: Coeffs,
     /// Observer, filter and output state (see `kernel`).
-    pub(crate) state: State,
+    pub(super) state: State,
     /// Run the AVX copy of the kernel.
     simd: bool,
-    pub(crate) shaper: Shaper,
+    pub(super) shaper: Shaper,
     /// Time of the last accepted timestamped measurement (s); NaN: none since the reset.
-    pub(crate) t_last: f64,
+    pub(super) t_last: f64,
     /// Time accumulated over held steps without timestamps (s).
-    pub(crate) pending: f64,
-    pub(crate) status: u32,
-    pub(crate) held: u32,
-    pub(crate) fault_count: u64,
+    pub(super) pending: f64,
+    pub(super) status: u32,
+    pub(super) held: u32,
+    pub(super) fault_count: u64,
 }
 
 impl Controller {
@@ -528,27 +404,6 @@ impl Controller {
 mod tests {
     use super::*;
     use crate::error::AdrcError;
-
-    #[test]
-    fn gains_from_bandwidth() {
-        let g = Gains::from_bandwidth([5.0, 4.0, 2.0], [1.0, 0.5, 0.7]).unwrap();
-        assert_eq!(g.k1, Vector3::new(25.0, 16.0, 4.0));
-        assert_eq!(g.k2, Vector3::new(10.0, 4.0, 2.8));
-        assert_eq!(
-            Gains::paper(),
-            Gains::from_bandwidth([5.0; 3], [1.0; 3]).unwrap()
-        );
-        assert!(Gains::from_bandwidth([0.0, 1.0, 1.0], [1.0; 3]).is_err());
-        assert!(Gains::new(
-            [250.0; 3],
-            [15.0; 3],
-            [2.5; 3],
-            [17.5, 25.0, f64::NAN],
-            [1.0; 3],
-            [1.0; 3]
-        )
-        .is_err());
-    }
 
     #[test]
     fn at_rest_on_target_outputs_zero() {

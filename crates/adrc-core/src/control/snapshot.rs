@@ -4,12 +4,13 @@
 
 use nalgebra::Vector3;
 
-use crate::controller::{Controller, ControllerOptions, Gains};
+use super::controller::Controller;
+use super::gains::{ControllerOptions, Gains};
 use crate::error::{AdrcError, Result};
-use crate::faults::FaultPolicy;
-use crate::kernel::{lanes, Lanes};
+use super::faults::FaultPolicy;
+use super::kernel::{lanes, Lanes};
 use crate::model::Robot;
-use crate::observer::ObserverKind;
+use super::observer::ObserverKind;
 
 /// Version of the layout; bumped whenever it changes.
 pub const SNAPSHOT_VERSION: f64 = 3.0;

@@ -3,8 +3,9 @@
 
 use nalgebra::Vector3;
 
-use crate::controller::Controller;
-use crate::error::{finite, AdrcError, Result};
+use super::matching_periods;
+use crate::control::Control;
+use crate::error::{finite, within, AdrcError, Result, MAX_SIGNAL};
 use crate::plant::Plant;
 
 /// A reference trajectory as three row-major `N x 3` arrays (position, velocity, acceleration).
@@ -105,24 +106,42 @@ pub struct SimResult {
 }
 
 impl SimResult {
-    fn with_capacity(n: usize) -> Self {
-        let v = || Vec::with_capacity(3 * n);
-        Self {
-            time: Vec::with_capacity(n),
-            pose: v(),
-            velocity: v(),
-            tau: v(),
-            gamma: v(),
-            gamma_hat: v(),
-            x1_hat: v(),
-            x2_hat: v(),
-            observer_input: v(),
-            measured: v(),
-            applied: v(),
-            wheel_voltage: Vec::new(),
-            wheel_current: Vec::new(),
-            wheel_slip: Vec::new(),
+    /// Buffers for `n` periods, reserved fallibly: a run too long for the memory is refused
+    /// with the size it would need instead of aborting.
+    fn with_capacity(n: usize, wheels: bool) -> Result<Self> {
+        let mut out = Self::default();
+        let per_row = 11 * 3 + 1 + if wheels { 12 } else { 0 };
+        let oom = || AdrcError::OutOfMemory {
+            name: "simulation",
+            bytes: (n as f64) * (per_row as f64) * 8.0,
+        };
+        let rows = n.checked_mul(3).ok_or_else(oom)?;
+        out.time.try_reserve_exact(n).map_err(|_| oom())?;
+        for v in [
+            &mut out.pose,
+            &mut out.velocity,
+            &mut out.tau,
+            &mut out.gamma,
+            &mut out.gamma_hat,
+            &mut out.x1_hat,
+            &mut out.x2_hat,
+            &mut out.observer_input,
+            &mut out.measured,
+            &mut out.applied,
+        ] {
+            v.try_reserve_exact(rows).map_err(|_| oom())?;
         }
+        if wheels {
+            let quads = n.checked_mul(4).ok_or_else(oom)?;
+            for v in [
+                &mut out.wheel_voltage,
+                &mut out.wheel_current,
+                &mut out.wheel_slip,
+            ] {
+                v.try_reserve_exact(quads).map_err(|_| oom())?;
+            }
+        }
+        Ok(out)
     }
 }
 
@@ -131,14 +150,15 @@ fn push3(out: &mut Vec<f64>, v: &Vector3<f64>) {
 }
 
 /// Runs `controller` (a copy: the argument is left untouched) against `plant` over the reference.
-/// The plant and the controller start at `q0` (default: the first reference position), at rest.
-/// When the plant delivers a force other than the one commanded (saturation), the controller
-/// is told (anti-windup); [`simulate_with`] can turn that off.
+/// The plant and the controller start at `q0` (default: the first reference position), at rest,
+/// with the plant's clock at 0. When the plant delivers a force other than the one commanded
+/// (saturation), the controller is told (anti-windup); [`simulate_with`] can turn that off.
 ///
 /// # Errors
-/// `q0` not finite.
-pub fn simulate<P: Plant>(
-    controller: &Controller,
+/// The plant's period differs from the controller's, `q0` out of range, or the buffers do not
+/// fit in memory.
+pub fn simulate<C: Control + Clone, P: Plant>(
+    controller: &C,
     plant: &mut P,
     reference: &Reference<'_>,
     q0: Option<[f64; 3]>,
@@ -151,56 +171,51 @@ pub fn simulate<P: Plant>(
 /// feedback does).
 ///
 /// # Errors
-/// `q0` not finite.
-pub fn simulate_with<P: Plant>(
-    controller: &Controller,
+/// As [`simulate`].
+pub fn simulate_with<C: Control + Clone, P: Plant>(
+    controller: &C,
     plant: &mut P,
     reference: &Reference<'_>,
     q0: Option<[f64; 3]>,
     anti_windup: bool,
 ) -> Result<SimResult> {
+    matching_periods(controller.dt(), plant.dt())?;
     let n = reference.len();
     let q0 = match q0 {
         Some(q) => {
             for x in q {
-                finite("q0", x)?;
+                within("q0", x, -MAX_SIGNAL, MAX_SIGNAL, "(m, rad)")?;
             }
             Vector3::from(q)
         }
         None => reference.row(0).0,
     };
-    let mut ctrl = *controller;
+    let mut ctrl = controller.clone();
     let zero = Vector3::zeros();
     ctrl.reset(&q0, &zero);
     plant.reset(&q0, &zero);
-    let dt = ctrl.options().dt;
-    let mut out = SimResult::with_capacity(n);
+    let mut out = SimResult::with_capacity(n, plant.wheel_signals().is_some())?;
     for k in 0..n {
         let q = plant.pose();
-        let y = plant.measure(k);
+        let y = plant.measure();
         let (p, v, a) = reference.row(k);
         let tau = ctrl.step(&y, &p, &v, &a);
-        out.time.push(k as f64 * dt);
+        out.time.push(plant.time());
         push3(&mut out.pose, &q);
         push3(&mut out.measured, &y);
         push3(&mut out.velocity, &plant.velocity());
         push3(&mut out.tau, &tau);
-        push3(&mut out.gamma, &plant.lumped_disturbance(k, &tau));
+        push3(&mut out.gamma, &plant.lumped_disturbance(&tau));
         push3(&mut out.gamma_hat, &ctrl.disturbance());
         push3(&mut out.x1_hat, &ctrl.position_estimate());
         push3(&mut out.x2_hat, &ctrl.velocity_estimate());
-        push3(&mut out.observer_input, &ctrl.sign_term());
-        let applied = plant.advance(k, &tau);
+        push3(&mut out.observer_input, &ctrl.observer_input());
+        let applied = plant.advance(&tau);
         if anti_windup && applied != tau {
             ctrl.set_applied_force(&applied);
         }
         push3(&mut out.applied, &applied);
         if let Some(w) = plant.wheel_signals() {
-            if out.wheel_voltage.capacity() == 0 {
-                out.wheel_voltage.reserve_exact(4 * n);
-                out.wheel_current.reserve_exact(4 * n);
-                out.wheel_slip.reserve_exact(4 * n);
-            }
             out.wheel_voltage.extend_from_slice(&w.voltage);
             out.wheel_current.extend_from_slice(&w.current);
             out.wheel_slip.extend_from_slice(&w.slip);

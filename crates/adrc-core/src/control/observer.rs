@@ -8,6 +8,7 @@ use nalgebra::Vector3;
 
 use crate::error::{each3, non_negative, AdrcError, Result};
 use crate::model::Robot;
+use crate::num::sign;
 
 /// How the observer's continuous equations are discretized.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -41,18 +42,6 @@ impl FromStr for ObserverKind {
                 got: s.to_owned(),
             }),
         }
-    }
-}
-
-/// `sign(x)` with `sign(0) = 0`.
-#[inline]
-pub fn sign(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        0.0
     }
 }
 

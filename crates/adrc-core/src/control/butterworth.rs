@@ -3,8 +3,8 @@
 
 use nalgebra::Vector3;
 
-use crate::error::{positive, AdrcError, Result};
-use crate::kernel::flush;
+use crate::error::{period, positive, AdrcError, Result};
+use crate::num::flush;
 
 /// Coefficients of one discrete biquad `(b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -84,8 +84,9 @@ impl Butterworth3 {
     /// Filters with cut-offs `cutoff` (rad/s) at period `dt` (s), state at rest.
     ///
     /// # Errors
-    /// As [`Biquad::butterworth`] for any axis.
+    /// `dt` outside the control-period range, or as [`Biquad::butterworth`] for any axis.
     pub fn new(cutoff: [f64; 3], dt: f64) -> Result<Self> {
+        period("dt", dt)?;
         let q = [
             Biquad::butterworth(cutoff[0], dt)?,
             Biquad::butterworth(cutoff[1], dt)?,

@@ -5,7 +5,7 @@
 
 use nalgebra::{Matrix3, Matrix3x4, Matrix4x3, Vector3, Vector4};
 
-use crate::model::Robot;
+use super::robot::Robot;
 
 /// Wheel names in the order of the rows of J.
 pub const WHEEL_NAMES: [&str; 4] = ["front_left", "front_right", "rear_left", "rear_right"];

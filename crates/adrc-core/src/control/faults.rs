@@ -1,7 +1,7 @@
 //! What the controller does when its inputs go wrong in a running loop (see
 //! `docs/reliability.md`): the fault policy and the status flags it reports.
 
-use crate::error::{finite, positive, AdrcError, Result};
+use crate::error::{finite, period, positive, AdrcError, Result};
 
 /// Status flags of the last step (bit set). 0: a normal step.
 pub mod status {
@@ -49,7 +49,7 @@ impl FaultPolicy {
     /// # Errors
     /// [`AdrcError`] naming the field.
     pub fn validate(&self, dt: f64, max_cutoff: f64) -> Result<()> {
-        positive("dt", dt)?;
+        period("dt", dt)?;
         positive("max_cutoff", max_cutoff)?;
         positive("dt_min", self.dt_min)?;
         positive("dt_max", self.dt_max)?;

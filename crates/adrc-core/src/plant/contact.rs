@@ -69,20 +69,6 @@ impl Default for Contact {
     }
 }
 
-/// `tanh(x)` through one `exp` (about twice as fast as the library's `tanh`; absolute error
-/// below 3e-16): the regularized sign of the friction laws, evaluated some 300 times per control
-/// period.
-#[inline]
-pub fn smooth_sign(x: f64) -> f64 {
-    let a = x.abs();
-    if a > 19.1 {
-        // tanh(19.1) rounds to 1.
-        return 1f64.copysign(x);
-    }
-    let e = (2.0 * a).exp();
-    (1.0 - 2.0 / (e + 1.0)).copysign(x)
-}
-
 /// Positions and roller directions of the four wheels (order of the rows of J).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WheelGeometry {
@@ -133,7 +119,7 @@ impl WheelGeometry {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kinematics::Kinematics;
+    use crate::model::kinematics::Kinematics;
     use nalgebra::Vector3;
 
     /// Wheel rates of eq. 1 give zero slip along every roller axis, for any twist.
@@ -157,16 +143,6 @@ mod tests {
                 assert!((sn - 2f64.sqrt() * vy_hub).abs() < 1e-14);
             }
         }
-    }
-
-    #[test]
-    fn smooth_sign_is_tanh() {
-        for i in -4000..=4000 {
-            let x = f64::from(i) * 0.01;
-            assert!((smooth_sign(x) - x.tanh()).abs() < 3e-16, "{x}");
-        }
-        assert_eq!(smooth_sign(0.0), 0.0);
-        assert_eq!(smooth_sign(-1e300), -1.0);
     }
 
     #[test]

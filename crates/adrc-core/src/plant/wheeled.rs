@@ -9,13 +9,14 @@
 
 use nalgebra::Vector3;
 
-use crate::contact::{smooth_sign, Contact, WheelGeometry};
-use crate::error::{positive, AdrcError, Result};
-use crate::kinematics::{body_to_world, Kinematics};
+use super::contact::{Contact, WheelGeometry};
+use super::motor::{Motor, MotorCoefficients};
+use super::sensors::{SensorState, Sensors};
+use super::{Plant, WheelSignals};
+use crate::error::{period, positive, AdrcError, Result};
+use crate::model::kinematics::{body_to_world, world_to_body, Kinematics};
 use crate::model::Robot;
-use crate::motor::{Motor, MotorCoefficients};
-use crate::plant::{Plant, WheelSignals};
-use crate::sensors::{SensorState, Sensors};
+use crate::num::smooth_sign;
 
 /// Multipliers on the true plant's parameters (1 = nominal), for robustness runs. The motor
 /// driver's inverse model and the controller keep the nominal values.
@@ -191,6 +192,8 @@ pub struct WheeledPlant {
     geo: WheelGeometry,
     config: WheeledPlantConfig,
     dt: f64,
+    /// Control periods since the last reset: the clock.
+    k: u64,
     h: f64,
     truth: Truth,
     m_nom: Vector3<f64>,
@@ -209,17 +212,12 @@ impl WheeledPlant {
     /// stiffness of the contact and motor friction laws, or any invalid motor, contact, sensor
     /// or multiplier parameter (the error names it).
     pub fn new(robot: &Robot, config: WheeledPlantConfig, dt: f64) -> Result<Self> {
-        positive("dt", dt)?;
+        period("dt", dt)?;
         positive("battery_voltage", config.battery_voltage)?;
         config.motor.validate()?;
         config.contact.validate()?;
         config.multipliers.validate()?;
-        if config.substeps == 0 {
-            return Err(AdrcError::NonPositive {
-                name: "substeps",
-                value: 0.0,
-            });
-        }
+        super::substeps(config.substeps)?;
         let k = &config.multipliers;
         let nominal = &config.motor;
         let motor = Motor {
@@ -280,6 +278,7 @@ impl WheeledPlant {
             geo: WheelGeometry::new(robot),
             config,
             dt,
+            k: 0,
             h,
             truth,
             m_nom: robot.inertia(),
@@ -412,6 +411,7 @@ impl WheeledPlant {
         let vb = self.config.battery_voltage;
         let v = v.map(|x| x.clamp(-vb, vb));
         self.integrate(&v);
+        self.k = self.k.saturating_add(1);
     }
 
     /// The configuration.
@@ -421,10 +421,6 @@ impl WheeledPlant {
     /// The nominal robot.
     pub fn robot(&self) -> &Robot {
         &self.robot
-    }
-    /// Control period (s).
-    pub fn dt(&self) -> f64 {
-        self.dt
     }
     /// The true motor (nominal times multipliers).
     pub fn true_motor(&self) -> &Motor {
@@ -497,12 +493,20 @@ impl WheeledPlant {
 }
 
 impl Plant for WheeledPlant {
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    fn periods(&self) -> u64 {
+        self.k
+    }
+
     /// Pose `q0`, world velocity `v0`, wheels rolling without slip (`phi' = (1/r) J R^T v0`) at
     /// angle 0; sensors and noise back to their initial state (same seed, same noise).
     fn reset(&mut self, q0: &Vector3<f64>, v0: &Vector3<f64>) {
         let rates = self
             .kin
-            .wheel_rates(&crate::kinematics::world_to_body(v0, q0[2]));
+            .wheel_rates(&world_to_body(v0, q0[2]));
         let mut x = [0.0; 14];
         x[..3].copy_from_slice(q0.as_slice());
         x[3..6].copy_from_slice(v0.as_slice());
@@ -511,6 +515,7 @@ impl Plant for WheeledPlant {
         let rates = [rates[0], rates[1], rates[2], rates[3]];
         self.sensors.reset(q0, &[0.0; 4], &rates);
         self.signals = WheelSignals::default();
+        self.k = 0;
     }
 
     fn pose(&self) -> Vector3<f64> {
@@ -524,20 +529,21 @@ impl Plant for WheeledPlant {
     /// `Gamma = M qdd + mu qd - tau_applied` with the robot's nominal M and mu, the true world
     /// acceleration at the start of the period under the driver's voltages for `tau`, and the
     /// force the driver reports as applied.
-    fn lumped_disturbance(&self, _k: usize, tau: &Vector3<f64>) -> Vector3<f64> {
+    fn lumped_disturbance(&self, tau: &Vector3<f64>) -> Vector3<f64> {
         let (v, applied) = self.drive(tau);
         let (dx, _) = self.deriv(&self.x, &v);
         let qdd = Vector3::new(dx[3], dx[4], dx[5]);
         self.m_nom.component_mul(&qdd) + self.mu_nom.component_mul(&self.velocity()) - applied
     }
 
-    fn advance(&mut self, _k: usize, tau: &Vector3<f64>) -> Vector3<f64> {
+    fn advance(&mut self, tau: &Vector3<f64>) -> Vector3<f64> {
         let (v, applied) = self.drive(tau);
         self.integrate(&v);
+        self.k = self.k.saturating_add(1);
         applied
     }
 
-    fn measure(&mut self, _k: usize) -> Vector3<f64> {
+    fn measure(&mut self) -> Vector3<f64> {
         self.sensors.measurement()
     }
 

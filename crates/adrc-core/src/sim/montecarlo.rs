@@ -8,11 +8,12 @@
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
-use crate::controller::Controller;
+use super::randomization::Randomization;
+use super::{matching_periods, Reference};
+use crate::control::Control;
 use crate::error::{finite, positive, AdrcError, Result};
-use crate::plant::Plant;
+use crate::plant::{AnyPlant, Noisy, PaperPlant, Plant, WheeledPlant};
 use crate::rng::{Rng, SplitMix64};
-use crate::sim::Reference;
 
 /// Largest number of trials in one call (results are kept in memory).
 pub const MAX_TRIALS: usize = 100_000_000;
@@ -74,8 +75,8 @@ pub struct TrialMetrics {
 }
 
 /// Runs one trial (the controller is reset at `mv.start`, the plant too) and reduces it.
-pub fn run_trial<P: Plant>(
-    controller: &mut Controller,
+pub fn run_trial<C: Control, P: Plant>(
+    controller: &mut C,
     plant: &mut P,
     reference: &Reference<'_>,
     mv: &Move,
@@ -94,7 +95,7 @@ pub fn run_trial<P: Plant>(
     for k in 0..n {
         let (p, v, a) = reference.row(k);
         q = plant.pose();
-        let y = plant.measure(k);
+        let y = plant.measure();
         let tau = controller.step(&y, &p, &v, &a);
         for i in 0..3 {
             let e = q[i] - p[i];
@@ -108,7 +109,7 @@ pub fn run_trial<P: Plant>(
             };
             beyond[i] = beyond[i].max(past);
         }
-        let applied = plant.advance(k, &tau);
+        let applied = plant.advance(&tau);
         if applied != tau {
             controller.set_applied_force(&applied);
         }
@@ -147,7 +148,7 @@ pub fn run_trial<P: Plant>(
 /// # Errors
 /// `trials == 0`, `threads == Some(0)`, or the first error `make` returns.
 #[allow(clippy::too_many_arguments)]
-pub fn monte_carlo<P, F>(
+pub fn monte_carlo<C, P, F>(
     first: usize,
     trials: usize,
     seed: u64,
@@ -157,8 +158,9 @@ pub fn monte_carlo<P, F>(
     make: F,
 ) -> Result<Vec<TrialMetrics>>
 where
+    C: Control,
     P: Plant,
-    F: Fn(&mut Rng, usize) -> Result<(Controller, P)> + Sync,
+    F: Fn(&mut Rng, usize) -> Result<(C, P)> + Sync,
 {
     if trials == 0 {
         return Err(AdrcError::NonPositive {
@@ -208,165 +210,43 @@ where
     }
 }
 
-/// How the paper's plant is randomized per trial (uniform draws; relative half-widths).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Randomization {
-    /// True mass `m (1 + u)`, `u ~ U(-mass, mass)` (x and y share it).
-    pub mass: f64,
-    /// True yaw inertia `M_theta (1 + u)`, `u ~ U(-inertia, inertia)`.
-    pub inertia: f64,
-    /// True friction `mu_i (1 + u_i)`, `u_i ~ U(-friction, friction)` per axis.
-    pub friction: f64,
-    /// Constant external disturbance `U(-d_i, d_i)` per axis (N, N, N m); the paper's plant
-    /// only (the wheeled plant has no external force input).
-    pub disturbance: Vector3<f64>,
-    /// Motor constants R, Kt, Ke times `(1 + u)`, `u ~ U(-motor, motor)` each; the wheeled
-    /// plant only.
-    pub motor: f64,
-    /// Measurement noise standard deviation per axis (m, m, rad).
-    pub noise: Vector3<f64>,
-}
-
-impl Randomization {
-    /// Validated: relative widths in [0, 1), disturbance and noise >= 0, all finite.
-    ///
-    /// # Errors
-    /// [`AdrcError`] naming the field.
-    pub fn new(
-        mass: f64,
-        inertia: f64,
-        friction: f64,
-        motor: f64,
-        disturbance: [f64; 3],
-        noise: [f64; 3],
-    ) -> Result<Self> {
-        let widths = [
-            ("mass", mass),
-            ("inertia", inertia),
-            ("friction", friction),
-            ("motor", motor),
-        ];
-        for (name, v) in widths {
-            crate::error::non_negative(name, v)?;
-            if v >= 1.0 {
-                return Err(AdrcError::OutOfRange {
-                    name,
-                    expected: "a relative half-width in [0, 1)".into(),
-                    value: v,
-                });
-            }
+/// Randomized trials of `controller` on plants drawn around `prototype` by `randomization`
+/// (its ranges, then Gaussian measurement noise): the trial builder of every plant kind, one
+/// `match` per run. Trial `i` is the same whatever `first`, `trials` and `threads`.
+///
+/// # Errors
+/// The plant's period differs from the controller's; as [`monte_carlo`].
+#[allow(clippy::too_many_arguments)]
+pub fn monte_carlo_randomized<C: Control + Clone + Sync>(
+    controller: &C,
+    prototype: &AnyPlant,
+    randomization: &Randomization,
+    first: usize,
+    trials: usize,
+    seed: u64,
+    threads: Option<usize>,
+    reference: &Reference<'_>,
+    mv: &Move,
+) -> Result<Vec<TrialMetrics>> {
+    matching_periods(controller.dt(), prototype.dt())?;
+    let noise: [f64; 3] = randomization.noise.into();
+    match prototype {
+        AnyPlant::Paper(p) => {
+            let (robot, base, dt) = (*p.robot(), p.config().clone(), p.dt());
+            monte_carlo(first, trials, seed, threads, reference, mv, |rng, _| {
+                let (cfg, noise_seed) = randomization.draw_paper(&robot, &base, rng)?;
+                let plant = Noisy::new(PaperPlant::new(&robot, cfg, dt)?, noise, noise_seed)?;
+                Ok((controller.clone(), plant))
+            })
         }
-        crate::error::each3("disturbance", disturbance, crate::error::non_negative)?;
-        crate::error::each3("noise", noise, crate::error::non_negative)?;
-        Ok(Self {
-            mass,
-            inertia,
-            friction,
-            disturbance: disturbance.into(),
-            motor,
-            noise: noise.into(),
-        })
-    }
-
-    /// Draws one trial's wheeled plant configuration from `base`: multipliers of mass, yaw
-    /// inertia, contact and motor friction, R, Kt, Ke, then the sensor-noise seed, in that order.
-    pub fn draw_wheeled(
-        &self,
-        base: &crate::wheeled::WheeledPlantConfig,
-        rng: &mut Rng,
-    ) -> crate::wheeled::WheeledPlantConfig {
-        let mut u = |w: f64| 1.0 + rng.uniform_range(-w, w);
-        let mut cfg = *base;
-        let m = &mut cfg.multipliers;
-        m.mass *= u(self.mass);
-        m.yaw_inertia *= u(self.inertia);
-        m.contact_friction *= u(self.friction);
-        m.motor_friction *= u(self.friction);
-        m.resistance *= u(self.motor);
-        m.torque_constant *= u(self.motor);
-        m.back_emf_constant *= u(self.motor);
-        cfg.seed = rng.next_u64();
-        cfg
-    }
-
-    /// Draws one trial's paper plant configuration (uncertainty and disturbance) from `base`,
-    /// then the noise seed, in that order.
-    pub fn draw_paper(
-        &self,
-        robot: &crate::model::Robot,
-        base: &crate::plant::PaperPlantConfig,
-        rng: &mut Rng,
-    ) -> Result<(crate::plant::PaperPlantConfig, u64)> {
-        let m = robot.inertia();
-        let mu = robot.friction();
-        let um = rng.uniform_range(-self.mass, self.mass);
-        let ui = rng.uniform_range(-self.inertia, self.inertia);
-        let dm = [m[0] * um, m[1] * um, m[2] * ui];
-        let mut dmu = [0.0; 3];
-        for (i, d) in dmu.iter_mut().enumerate() {
-            *d = mu[i] * rng.uniform_range(-self.friction, self.friction);
+        AnyPlant::Wheeled(p) => {
+            let (robot, base, dt) = (*p.robot(), *p.config(), p.dt());
+            monte_carlo(first, trials, seed, threads, reference, mv, |rng, _| {
+                let cfg = randomization.draw_wheeled(&base, rng);
+                let noise_seed = rng.next_u64();
+                let plant = Noisy::new(WheeledPlant::new(&robot, cfg, dt)?, noise, noise_seed)?;
+                Ok((controller.clone(), plant))
+            })
         }
-        let delta =
-            Vector3::from_fn(|i, _| rng.uniform_range(-self.disturbance[i], self.disturbance[i]));
-        let mut cfg = base.clone();
-        cfg.uncertainty = crate::model::Uncertainty::new(robot, dm, dmu)?;
-        cfg.disturbance = crate::plant::Disturbance::Constant(delta);
-        Ok((cfg, rng.next_u64()))
-    }
-}
-
-/// Gaussian measurement noise around any plant's measurement (m, m, rad, standard deviations).
-#[derive(Debug, Clone)]
-pub struct Noisy<P> {
-    pub inner: P,
-    sigma: Vector3<f64>,
-    rng: Rng,
-}
-
-impl<P: Plant> Noisy<P> {
-    /// Wraps `inner`; `sigma` >= 0 per axis, noise drawn from a generator seeded with `seed`.
-    ///
-    /// # Errors
-    /// A negative or non-finite sigma.
-    pub fn new(inner: P, sigma: [f64; 3], seed: u64) -> Result<Self> {
-        for s in sigma {
-            crate::error::non_negative("noise", s)?;
-        }
-        Ok(Self {
-            inner,
-            sigma: sigma.into(),
-            rng: Rng::new(seed),
-        })
-    }
-}
-
-impl<P: Plant> Plant for Noisy<P> {
-    fn reset(&mut self, q0: &Vector3<f64>, v0: &Vector3<f64>) {
-        self.inner.reset(q0, v0);
-    }
-    fn pose(&self) -> Vector3<f64> {
-        self.inner.pose()
-    }
-    fn velocity(&self) -> Vector3<f64> {
-        self.inner.velocity()
-    }
-    fn lumped_disturbance(&self, k: usize, tau: &Vector3<f64>) -> Vector3<f64> {
-        self.inner.lumped_disturbance(k, tau)
-    }
-    fn advance(&mut self, k: usize, tau: &Vector3<f64>) -> Vector3<f64> {
-        self.inner.advance(k, tau)
-    }
-    fn measure(&mut self, k: usize) -> Vector3<f64> {
-        let y = self.inner.measure(k);
-        Vector3::from_fn(|i, _| {
-            if self.sigma[i] > 0.0 {
-                y[i] + self.sigma[i] * self.rng.normal()
-            } else {
-                y[i]
-            }
-        })
-    }
-    fn wheel_signals(&self) -> Option<crate::plant::WheelSignals> {
-        self.inner.wheel_signals()
     }
 }

@@ -9,7 +9,7 @@ use std::str::FromStr;
 use nalgebra::{Vector3, Vector4};
 
 use crate::error::{finite, non_negative, AdrcError, Result};
-use crate::kinematics::{body_to_world, Kinematics};
+use crate::model::kinematics::{body_to_world, Kinematics};
 use crate::rng::Rng;
 
 /// Where the pose measurement `y` comes from.

@@ -3,150 +3,9 @@
 
 use nalgebra::Vector3;
 
-use crate::error::{finite, AdrcError, Result};
-use crate::integrator::Integrator;
+use super::{Disturbance, Integrator, Plant};
+use crate::error::{period, AdrcError, Result};
 use crate::model::{Robot, Uncertainty};
-
-/// External disturbance delta(t) (N, N, N m).
-#[derive(Debug, Clone, PartialEq, Default)]
-pub enum Disturbance {
-    /// No disturbance.
-    #[default]
-    None,
-    /// A constant force.
-    Constant(Vector3<f64>),
-    /// Zero before `time` (s), `value` from `time` on.
-    Step { time: f64, value: Vector3<f64> },
-    /// `amplitude * sin(omega t + phase)` per axis; omega in rad/s, phase in rad.
-    Sine {
-        amplitude: Vector3<f64>,
-        omega: Vector3<f64>,
-        phase: Vector3<f64>,
-    },
-    /// Row k held over control period k; the last row held after the end.
-    Samples(Vec<Vector3<f64>>),
-}
-
-fn finite3(name: &'static str, v: &Vector3<f64>) -> Result<()> {
-    for x in v.iter() {
-        crate::error::within(
-            name,
-            *x,
-            -crate::error::MAX_GAIN,
-            crate::error::MAX_GAIN,
-            "",
-        )?;
-    }
-    Ok(())
-}
-
-impl Disturbance {
-    /// Checks that every parameter is finite and that `samples` is not empty.
-    ///
-    /// # Errors
-    /// [`AdrcError`] naming the parameter.
-    pub fn validate(&self) -> Result<()> {
-        match self {
-            Self::None => Ok(()),
-            Self::Constant(v) => finite3("value", v),
-            Self::Step { time, value } => {
-                finite("time", *time)?;
-                finite3("value", value)
-            }
-            Self::Sine {
-                amplitude,
-                omega,
-                phase,
-            } => {
-                finite3("amplitude", amplitude)?;
-                finite3("omega", omega)?;
-                finite3("phase", phase)
-            }
-            Self::Samples(rows) => {
-                if rows.is_empty() {
-                    return Err(AdrcError::Shape {
-                        name: "samples",
-                        expected: "at least one row of 3".into(),
-                        got: "0 rows".into(),
-                    });
-                }
-                rows.iter().try_for_each(|r| finite3("samples", r))
-            }
-        }
-    }
-
-    /// delta at time `t` (s) inside control period `k`.
-    #[inline]
-    pub fn at(&self, k: usize, t: f64) -> Vector3<f64> {
-        match self {
-            Self::None => Vector3::zeros(),
-            Self::Constant(v) => *v,
-            Self::Step { time, value } => {
-                if t >= *time {
-                    *value
-                } else {
-                    Vector3::zeros()
-                }
-            }
-            Self::Sine {
-                amplitude,
-                omega,
-                phase,
-            } => Vector3::from_fn(|i, _| amplitude[i] * (omega[i] * t + phase[i]).sin()),
-            Self::Samples(rows) => rows[k.min(rows.len() - 1)],
-        }
-    }
-
-    /// The disturbance over period `k` when it does not change within the period (none,
-    /// constant, samples); `None` when it may (step, sine).
-    #[inline]
-    pub fn held_over_period(&self, k: usize) -> Option<Vector3<f64>> {
-        match self {
-            Self::None => Some(Vector3::zeros()),
-            Self::Constant(v) => Some(*v),
-            Self::Samples(rows) => Some(rows[k.min(rows.len() - 1)]),
-            Self::Step { .. } | Self::Sine { .. } => None,
-        }
-    }
-}
-
-/// Wheel-level signals of a plant that models its wheels, over the last control period.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct WheelSignals {
-    /// Armature voltage per wheel (V), after saturation.
-    pub voltage: [f64; 4],
-    /// Armature current per wheel (A).
-    pub current: [f64; 4],
-    /// Slip speed of the contact patch along the traction direction per wheel (m/s).
-    pub slip: [f64; 4],
-}
-
-/// A plant the closed-loop simulation can drive: measured pose out, generalized force in.
-///
-/// Wheel order wherever four values appear: front_left, front_right, rear_left, rear_right.
-pub trait Plant {
-    /// Puts the plant at pose `q0` (m, m, rad) with velocity `v0`.
-    fn reset(&mut self, q0: &Vector3<f64>, v0: &Vector3<f64>);
-    /// Pose (m, m, rad) at the current time.
-    fn pose(&self) -> Vector3<f64>;
-    /// Velocity (m/s, m/s, rad/s) at the current time.
-    fn velocity(&self) -> Vector3<f64>;
-    /// The lumped disturbance Gamma (N, N, N m) of eq. 9 at the start of period `k` under `tau`.
-    fn lumped_disturbance(&self, k: usize, tau: &Vector3<f64>) -> Vector3<f64>;
-    /// Advances over control period `k` with the commanded force `tau` held; returns the
-    /// generalized force (N, N, N m, world frame) the actuators actually delivered, which
-    /// differs from `tau` when they saturate (fed back to the observer: anti-windup).
-    fn advance(&mut self, k: usize, tau: &Vector3<f64>) -> Vector3<f64>;
-    /// What the sensors report at the start of period `k` (m, m, rad). Default: the exact pose.
-    fn measure(&mut self, k: usize) -> Vector3<f64> {
-        let _ = k;
-        self.pose()
-    }
-    /// Wheel-level signals of the last period, for plants that model the wheels.
-    fn wheel_signals(&self) -> Option<WheelSignals> {
-        None
-    }
-}
 
 /// Configuration of [`PaperPlant`] besides the robot.
 #[derive(Debug, Clone, PartialEq)]
@@ -158,13 +17,20 @@ pub struct PaperPlantConfig {
     pub substeps: usize,
 }
 
+impl PaperPlantConfig {
+    /// Default integrator: classical RK4.
+    pub const DEFAULT_INTEGRATOR: Integrator = Integrator::Rk4;
+    /// Default sub-steps per control period.
+    pub const DEFAULT_SUBSTEPS: usize = 10;
+}
+
 impl Default for PaperPlantConfig {
     fn default() -> Self {
         Self {
             uncertainty: Uncertainty::default(),
             disturbance: Disturbance::None,
-            integrator: Integrator::Rk4,
-            substeps: 10,
+            integrator: Self::DEFAULT_INTEGRATOR,
+            substeps: Self::DEFAULT_SUBSTEPS,
         }
     }
 }
@@ -172,8 +38,11 @@ impl Default for PaperPlantConfig {
 /// The plant of eq. 8: `(M + dM) qdd + (mu + dmu) qd = tau + delta(t)`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PaperPlant {
+    robot: Robot,
     config: PaperPlantConfig,
     dt: f64,
+    /// Control periods since the last reset: the clock.
+    k: usize,
     h: f64,
     inv_m_true: Vector3<f64>,
     mu_true: Vector3<f64>,
@@ -190,13 +59,8 @@ impl PaperPlant {
     /// # Errors
     /// `dt` not finite and positive, `substeps` zero, or an invalid disturbance.
     pub fn new(robot: &Robot, config: PaperPlantConfig, dt: f64) -> Result<Self> {
-        crate::error::period("dt", dt)?;
-        if config.substeps == 0 {
-            return Err(AdrcError::NonPositive {
-                name: "substeps",
-                value: 0.0,
-            });
-        }
+        period("dt", dt)?;
+        super::substeps(config.substeps)?;
         config.disturbance.validate()?;
         let m_true = robot.inertia() + config.uncertainty.dm;
         let mu_true = robot.friction() + config.uncertainty.dmu;
@@ -231,8 +95,10 @@ impl PaperPlant {
         };
         let ((qv, vv), (qf, vf)) = (basis(1.0, 0.0), basis(0.0, 1.0));
         Ok(Self {
+            robot: *robot,
             h,
             dt,
+            k: 0,
             inv_m_true,
             mu_true,
             sub: [qv, qf, vv, vf],
@@ -253,12 +119,26 @@ impl PaperPlant {
     pub fn config(&self) -> &PaperPlantConfig {
         &self.config
     }
+
+    /// The nominal robot (its M and mu; the true ones add the uncertainty).
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
 }
 
 impl Plant for PaperPlant {
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    fn periods(&self) -> u64 {
+        self.k as u64
+    }
+
     fn reset(&mut self, q0: &Vector3<f64>, v0: &Vector3<f64>) {
         self.q = *q0;
         self.qd = *v0;
+        self.k = 0;
     }
 
     fn pose(&self) -> Vector3<f64> {
@@ -269,14 +149,17 @@ impl Plant for PaperPlant {
         self.qd
     }
 
-    fn lumped_disturbance(&self, k: usize, tau: &Vector3<f64>) -> Vector3<f64> {
+    fn lumped_disturbance(&self, tau: &Vector3<f64>) -> Vector3<f64> {
+        let k = self.k;
         let t = k as f64 * self.dt;
         let qdd = self.accel(k, t, &self.qd, tau);
         let u = &self.config.uncertainty;
         self.config.disturbance.at(k, t) - u.dm.component_mul(&qdd) - u.dmu.component_mul(&self.qd)
     }
 
-    fn advance(&mut self, k: usize, tau: &Vector3<f64>) -> Vector3<f64> {
+    fn advance(&mut self, tau: &Vector3<f64>) -> Vector3<f64> {
+        let k = self.k;
+        self.k = k.saturating_add(1);
         let (mut q, mut qd) = (self.q, self.qd);
         if let Some(d) = self.config.disturbance.held_over_period(k) {
             // The force is constant over the period: each sub-step is the linear map above
@@ -319,8 +202,8 @@ mod tests {
         let mut p = PaperPlant::new(&robot, PaperPlantConfig::default(), dt).unwrap();
         p.reset(&Vector3::zeros(), &Vector3::zeros());
         let tau = Vector3::new(1.0, -2.0, 0.1);
-        for k in 0..1000 {
-            p.advance(k, &tau);
+        for _ in 0..1000 {
+            p.advance(&tau);
         }
         let (m, mu) = (robot.inertia(), robot.friction());
         for i in 0..3 {
@@ -357,8 +240,8 @@ mod tests {
             }
             for k in 0..5000 {
                 let tau = Vector3::new((k as f64 * 0.01).sin(), 1.0, -0.1 * (k % 7) as f64);
-                fast.advance(k, &tau);
-                slow.advance(k, &tau);
+                fast.advance(&tau);
+                slow.advance(&tau);
                 let (dq, dv) = (fast.pose() - slow.pose(), fast.velocity() - slow.velocity());
                 let scale = 1.0 + slow.pose().amax() + slow.velocity().amax();
                 assert!(
@@ -380,23 +263,7 @@ mod tests {
         };
         let p = PaperPlant::new(&robot, cfg, 1e-3).unwrap();
         // At rest: qdd = (tau + 5) / 6, Gamma = 5 - 1 * qdd.
-        let g = p.lumped_disturbance(0, &Vector3::new(1.0, 0.0, 0.0));
+        let g = p.lumped_disturbance(&Vector3::new(1.0, 0.0, 0.0));
         assert!((g[0] - (5.0 - 1.0)).abs() < 1e-14);
-    }
-
-    #[test]
-    fn disturbance_kinds() {
-        let s = Disturbance::Step {
-            time: 0.5,
-            value: Vector3::new(1.0, 2.0, 3.0),
-        };
-        assert_eq!(s.at(0, 0.49), Vector3::zeros());
-        assert_eq!(s.at(0, 0.5), Vector3::new(1.0, 2.0, 3.0));
-        let rows = Disturbance::Samples(vec![Vector3::repeat(1.0), Vector3::repeat(2.0)]);
-        assert_eq!(rows.at(5, 0.0), Vector3::repeat(2.0));
-        assert!(Disturbance::Samples(vec![]).validate().is_err());
-        assert!(Disturbance::Constant(Vector3::new(f64::NAN, 0.0, 0.0))
-            .validate()
-            .is_err());
     }
 }

@@ -14,26 +14,26 @@
 
 use nalgebra::Vector3;
 
-use crate::butterworth::Biquad;
-use crate::controller::Gains;
+use super::butterworth::Biquad;
+use super::gains::Gains;
 use crate::error::Result;
 use crate::model::Robot;
-use crate::observer::Interval;
+use super::observer::Interval;
 
 /// Number of lanes: the three axes and one padding lane that stays at zero.
-pub(crate) const LANES: usize = 4;
+pub(super) const LANES: usize = 4;
 /// One value per lane.
-pub(crate) type Lanes = [f64; LANES];
+pub(super) type Lanes = [f64; LANES];
 
 /// `v` as lanes, the padding lane zero.
 #[inline(always)]
-pub(crate) fn lanes(v: &Vector3<f64>) -> Lanes {
+pub(super) fn lanes(v: &Vector3<f64>) -> Lanes {
     [v[0], v[1], v[2], 0.0]
 }
 
 /// The three axes of `l`.
 #[inline(always)]
-pub(crate) fn axes(l: &Lanes) -> Vector3<f64> {
+pub(super) fn axes(l: &Lanes) -> Vector3<f64> {
     Vector3::new(l[0], l[1], l[2])
 }
 
@@ -41,7 +41,7 @@ pub(crate) fn axes(l: &Lanes) -> Vector3<f64> {
 /// beyond `f64`'s is asked for: Python allocates the objects that hold a controller with 16-byte
 /// alignment only, so an over-aligned type there would be misplaced.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Coeffs {
+pub(super) struct Coeffs {
     pub dt: f64,
     // Explicit observer (section 4.1, forward Euler).
     c1: Lanes,
@@ -88,7 +88,7 @@ impl Coeffs {
     ///
     /// # Errors
     /// A cut-off at or above Nyquist at `dt`, as [`Biquad::butterworth`].
-    pub(crate) fn new(robot: &Robot, gains: &Gains, dt: f64, rejection: bool) -> Result<Self> {
+    pub(super) fn new(robot: &Robot, gains: &Gains, dt: f64, rejection: bool) -> Result<Self> {
         let q = [
             Biquad::butterworth(gains.cutoff[0], dt)?,
             Biquad::butterworth(gains.cutoff[1], dt)?,
@@ -151,7 +151,7 @@ impl Coeffs {
     }
 
     /// The filter coefficients of axis `i`.
-    pub(crate) fn biquad(&self, i: usize) -> Biquad {
+    pub(super) fn biquad(&self, i: usize) -> Biquad {
         Biquad {
             b0: self.b0[i],
             b1: self.b1[i],
@@ -163,7 +163,7 @@ impl Coeffs {
 
     /// The implicit observer's prediction of the next measurement, `x1 + alpha x2 + beta tau`.
     #[inline]
-    pub(crate) fn prediction(&self, st: &State) -> Lanes {
+    pub(super) fn prediction(&self, st: &State) -> Lanes {
         let mut p = [0.0; LANES];
         for (i, p) in p.iter_mut().enumerate() {
             *p = st.x1[i] + self.alpha[i] * st.x2[i] + self.beta[i] * st.tau[i];
@@ -174,7 +174,7 @@ impl Coeffs {
 
 /// The controller's state, per lane.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub(crate) struct State {
+pub(super) struct State {
     /// Position estimate xh1 (m, m, rad).
     pub x1: Lanes,
     /// Velocity estimate xh2 (m/s, m/s, rad/s).
@@ -197,7 +197,7 @@ pub(crate) struct State {
 /// The inputs of one period: measured pose and reference position, velocity, acceleration.
 /// The kernel reads them into lanes itself, so that the loads happen in the (possibly AVX)
 /// kernel function.
-pub(crate) struct Inputs<'a> {
+pub(super) struct Inputs<'a> {
     pub y: &'a Vector3<f64>,
     pub p: &'a Vector3<f64>,
     pub v: &'a Vector3<f64>,
@@ -300,15 +300,6 @@ impl Mask {
     }
 }
 
-/// `x`, or 0 when `x` is subnormal: a filter left without input decays geometrically into
-/// subnormal numbers, on which arithmetic is one to two orders of magnitude slower.
-/// A bit mask, not arithmetic, so that no operation ever takes the subnormal as an operand.
-#[inline(always)]
-pub(crate) fn flush(x: f64) -> f64 {
-    let keep = u64::from(x.abs() >= f64::MIN_POSITIVE || x.is_nan()).wrapping_neg();
-    f64::from_bits(x.to_bits() & keep)
-}
-
 /// [`flush`] on four lanes, as a mask.
 #[inline(always)]
 fn flush4(x: V) -> V {
@@ -390,7 +381,7 @@ fn explicit_avx(c: &Coeffs, st: &mut State, inp: &Inputs) {
 }
 
 /// Whether this CPU runs the AVX copy of the kernel.
-pub(crate) fn simd_available() -> bool {
+pub(super) fn simd_available() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         std::arch::is_x86_feature_detected!("avx")
@@ -403,7 +394,7 @@ pub(crate) fn simd_available() -> bool {
 
 /// One period of the kernel. `simd` must come from [`simd_available`].
 #[inline(always)]
-pub(crate) fn step(implicit: bool, simd: bool, c: &Coeffs, st: &mut State, inp: &Inputs) {
+pub(super) fn step(implicit: bool, simd: bool, c: &Coeffs, st: &mut State, inp: &Inputs) {
     #[cfg(target_arch = "x86_64")]
     if simd {
         // SAFETY: `simd` is true only when the CPU reports AVX (`simd_available`), the one

@@ -1,0 +1,155 @@
+//! The gains of the scheme and the controller's options (`docs/model.md`, sections 4-6).
+
+use nalgebra::Vector3;
+
+use super::observer::{ObserverGains, ObserverKind};
+use crate::error::{each3, non_negative, positive, within, AdrcError, Result, MAX_GAIN};
+
+/// Every gain of the scheme, per axis (x, y, theta).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gains {
+    /// Observer gains C1, C2, C3.
+    pub observer: ObserverGains,
+    /// Butterworth cut-offs w_c (rad/s).
+    pub cutoff: Vector3<f64>,
+    /// Position gain K1 (1/s²).
+    pub k1: Vector3<f64>,
+    /// Velocity gain K2 (1/s).
+    pub k2: Vector3<f64>,
+}
+
+impl Gains {
+    /// Paper cut-offs (17.5, 25, 20) rad/s.
+    pub const PAPER_CUTOFF: [f64; 3] = [17.5, 25.0, 20.0];
+    /// Default closed-loop natural frequency (rad/s), not in the paper.
+    pub const DEFAULT_WN: f64 = 5.0;
+    /// Default closed-loop damping ratio, not in the paper (critically damped).
+    pub const DEFAULT_ZETA: f64 = 1.0;
+
+    /// Validated gains. C1, C2, C3, K1, K2 finite and >= 0; cut-offs finite and > 0.
+    ///
+    /// # Errors
+    /// [`AdrcError`] naming the gain.
+    pub fn new(
+        c1: [f64; 3],
+        c2: [f64; 3],
+        c3: [f64; 3],
+        cutoff: [f64; 3],
+        k1: [f64; 3],
+        k2: [f64; 3],
+    ) -> Result<Self> {
+        for (name, v) in [("k1", k1), ("k2", k2)] {
+            for x in each3(name, v, non_negative)? {
+                within(name, x, 0.0, MAX_GAIN, "")?;
+            }
+        }
+        for x in each3("cutoff", cutoff, positive)? {
+            within("cutoff", x, 1e-9, 1e9, "rad/s")?;
+        }
+        Ok(Self {
+            observer: ObserverGains::new(c1, c2, c3)?,
+            cutoff: cutoff.into(),
+            k1: k1.into(),
+            k2: k2.into(),
+        })
+    }
+
+    /// `K1 = wn²`, `K2 = 2 zeta wn` per axis, with the paper's observer gains and cut-offs.
+    ///
+    /// # Errors
+    /// `wn` not finite and positive, `zeta` negative or non-finite.
+    pub fn from_bandwidth(wn: [f64; 3], zeta: [f64; 3]) -> Result<Self> {
+        for x in each3("wn", wn, positive)? {
+            within("wn", x, 1e-9, 1e6, "rad/s")?;
+        }
+        for x in each3("zeta", zeta, non_negative)? {
+            within("zeta", x, 0.0, 1e6, "")?;
+        }
+        for i in 0..3 {
+            if 2.0 * zeta[i] * wn[i] > MAX_GAIN {
+                return Err(AdrcError::OutOfRange {
+                    name: "zeta",
+                    expected: format!("such that K2 = 2 zeta wn <= {MAX_GAIN:e}"),
+                    value: zeta[i],
+                });
+            }
+        }
+        let wn = Vector3::from(wn);
+        let zeta = Vector3::from(zeta);
+        Ok(Self {
+            observer: ObserverGains::paper(),
+            cutoff: Self::PAPER_CUTOFF.into(),
+            k1: wn.component_mul(&wn),
+            k2: 2.0 * zeta.component_mul(&wn),
+        })
+    }
+
+    /// The paper's observer gains and cut-offs with the default wn = 5 rad/s, zeta = 1.
+    pub fn paper() -> Self {
+        let k = Self::DEFAULT_WN;
+        Self {
+            observer: ObserverGains::paper(),
+            cutoff: Self::PAPER_CUTOFF.into(),
+            k1: Vector3::repeat(k * k),
+            k2: Vector3::repeat(2.0 * Self::DEFAULT_ZETA * k),
+        }
+    }
+}
+
+impl Default for Gains {
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+/// Options of a controller besides the gains.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControllerOptions {
+    /// Control period (s).
+    pub dt: f64,
+    /// Observer discretization.
+    pub observer: ObserverKind,
+    /// Subtract the disturbance estimate (the ADRC term) from the control law.
+    pub rejection: bool,
+}
+
+impl ControllerOptions {
+    /// Default control period: 1 ms (1 kHz).
+    pub const DEFAULT_DT: f64 = 1e-3;
+}
+
+impl Default for ControllerOptions {
+    fn default() -> Self {
+        Self {
+            dt: Self::DEFAULT_DT,
+            observer: ObserverKind::Implicit,
+            rejection: true,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gains_from_bandwidth() {
+        let g = Gains::from_bandwidth([5.0, 4.0, 2.0], [1.0, 0.5, 0.7]).unwrap();
+        assert_eq!(g.k1, Vector3::new(25.0, 16.0, 4.0));
+        assert_eq!(g.k2, Vector3::new(10.0, 4.0, 2.8));
+        assert_eq!(
+            Gains::paper(),
+            Gains::from_bandwidth([5.0; 3], [1.0; 3]).unwrap()
+        );
+        assert!(Gains::from_bandwidth([0.0, 1.0, 1.0], [1.0; 3]).is_err());
+        assert!(Gains::new(
+            [250.0; 3],
+            [15.0; 3],
+            [2.5; 3],
+            [17.5, 25.0, f64::NAN],
+            [1.0; 3],
+            [1.0; 3]
+        )
+        .is_err());
+    }
+}

@@ -1,0 +1,251 @@
+//! Typed arguments that pyo3 extracts directly, so that a signature says what it takes:
+//! `dt: Real<n::dt>` is a real number named `dt` in error messages. Each type checks the Python
+//! type and the shape only, through the readers of [`crate::convert`]; values are the core's to
+//! check (the finiteness of [`Real`] and [`Vec3`] is the core's `finite` rule).
+//!
+//! One convention for a left-out argument: a parameter with a value default shows it in the
+//! signature, and `None` is refused there (a type error naming the parameter); a parameter
+//! whose default is `None` takes `Option<...>`, and `None` means what its docstring says.
+
+use std::marker::PhantomData;
+
+use pyo3::prelude::*;
+use pyo3::PyClass;
+
+use crate::convert::{
+    bool_arg, count, per_axis, per_axis_any, real, rows3, rows3_any, scalar, str_arg, type_name,
+    vec_n, vec_n_any,
+};
+use crate::errors::{in_use, type_error};
+
+/// The name of an argument, carried as a type (stable Rust has no `&str` const generics).
+pub trait Name {
+    /// The parameter's Python name.
+    const NAME: &'static str;
+}
+
+macro_rules! names {
+    ($($n:ident),* $(,)?) => {
+        $(
+            #[allow(non_camel_case_types)]
+            pub struct $n;
+            impl Name for $n {
+                const NAME: &'static str = stringify!($n);
+            }
+        )*
+    };
+}
+
+/// Argument names, one type each.
+pub mod n {
+    use super::Name;
+    names!(
+        acc, acc_ref, amplitude, anti_windup, back_emf_constant, battery_voltage, body,
+        body_force, c1, c2, c3, coefficient, contact, contact_friction, controller, cutoff, d1,
+        d2, disturbance, dt, dt_max, dt_min, efficiency, encoder_resolution, first,
+        friction, friction_compensation, friction_error, friction_smoothing, full, gains,
+        gear_ratio, goal, gravity, held_scale, imu_noise, inertia, innovation_gate, integrator,
+        jerk, k, k1, k2, mass, mass_error, motor, motor_friction, multipliers, no_load_current,
+        no_load_speed, observer, odometry_noise, omega, out, phase, plant, platform_inertia,
+        pos, pos_ref, q0, rate, rated_voltage, rejection, resistance, robot, roller_damping,
+        rotor_inertia, seed, sensors, shaping_jerk, shaping_rate, slip_velocity, speed_window,
+        stall_torque, start, state, strict, substeps, t, tau, theta, threads, torque_constant,
+        tracker_delay, tracker_noise, trials, twist, v, v0, value, values, vel, vel_ref,
+        viscous_friction, w, wheel_inertia, wheel_radius, wheel_rates, wheel_torques,
+        wheel_inertia_multiplier, wn, world, y, y0, yaw_inertia, zeta, noise, pose_source,
+        encoder_noise, imu_delay, imu_bias, coulomb_friction, voltage, wheel_rate,
+        resistance_multiplier, datasheet,
+    );
+}
+
+/// A finite real number (Python or numpy int or float; bool, complex, str refused).
+pub struct Real<N>(pub f64, PhantomData<N>);
+
+impl<N> Real<N> {
+    /// A default value for a signature.
+    pub const fn of(x: f64) -> Self {
+        Self(x, PhantomData)
+    }
+}
+
+impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Real<N> {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        scalar(&obj, N::NAME).map(Self::of)
+    }
+}
+
+/// A real number that may be infinite or NaN (limits where `inf` means off); the core checks.
+pub struct Limit<N>(pub f64, PhantomData<N>);
+
+impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Limit<N> {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        real(&obj, N::NAME).map(|x| Self(x, PhantomData))
+    }
+}
+
+/// Three finite reals: a 1-D array or a sequence of length 3.
+pub struct Vec3<N>(pub [f64; 3], PhantomData<N>);
+
+impl<N> Vec3<N> {
+    /// A default value for a signature.
+    pub const fn of(v: [f64; 3]) -> Self {
+        Self(v, PhantomData)
+    }
+    /// As a nalgebra vector.
+    pub fn v(&self) -> nalgebra::Vector3<f64> {
+        self.0.into()
+    }
+}
+
+impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Vec3<N> {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        vec_n::<3>(&obj, N::NAME).map(Self::of)
+    }
+}
+
+/// Three reals that may be non-finite (a measurement: the fault policy handles those).
+pub struct Vec3Any<N>(pub [f64; 3], PhantomData<N>);
+
+impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Vec3Any<N> {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        vec_n_any::<3>(&obj, N::NAME).map(|v| Self(v, PhantomData))
+    }
+}
+
+/// Four finite reals (one per wheel).
+pub struct Vec4<N>(pub [f64; 4], PhantomData<N>);
+
+impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Vec4<N> {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        vec_n::<4>(&obj, N::NAME).map(|v| Self(v, PhantomData))
+    }
+}
+
+/// A value per axis: one finite real for every axis, or a sequence of three.
+pub struct PerAxis<N>(pub [f64; 3], PhantomData<N>);
+
+impl<N> PerAxis<N> {
+    /// A default value for a signature.
+    pub const fn of(v: [f64; 3]) -> Self {
+        Self(v, PhantomData)
+    }
+}
+
+impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for PerAxis<N> {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        per_axis(&obj, N::NAME).map(Self::of)
+    }
+}
+
+/// [`PerAxis`] of limits that may be infinite (off).
+pub struct PerAxisLimit<N>(pub [f64; 3], PhantomData<N>);
+
+impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for PerAxisLimit<N> {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        per_axis_any(&obj, N::NAME).map(|v| Self(v, PhantomData))
+    }
+}
+
+/// An `(N, 3)` array of finite reals, flat row-major.
+pub struct Rows3<N>(pub Vec<f64>, PhantomData<N>);
+
+impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Rows3<N> {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        rows3(obj.py(), &obj, N::NAME).map(|v| Self(v, PhantomData))
+    }
+}
+
+/// An `(N, 3)` array of reals that may be non-finite (measurements).
+pub struct Rows3Any<N>(pub Vec<f64>, PhantomData<N>);
+
+impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Rows3Any<N> {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        rows3_any(obj.py(), &obj, N::NAME).map(|v| Self(v, PhantomData))
+    }
+}
+
+/// A non-negative integer (Python or numpy int; bool refused).
+pub struct Count<N>(pub u64, PhantomData<N>);
+
+impl<N> Count<N> {
+    /// A default value for a signature.
+    pub const fn of(x: u64) -> Self {
+        Self(x, PhantomData)
+    }
+}
+
+impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Count<N> {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        count(&obj, N::NAME).map(Self::of)
+    }
+}
+
+/// `True` or `False` (numbers refused, to catch swapped arguments).
+pub struct Flag<N>(pub bool, PhantomData<N>);
+
+impl<N> Flag<N> {
+    /// A default value for a signature.
+    pub const fn of(x: bool) -> Self {
+        Self(x, PhantomData)
+    }
+}
+
+impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Flag<N> {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        bool_arg(&obj, N::NAME).map(Self::of)
+    }
+}
+
+/// A `str` (an option name; the core parses it).
+pub struct Text<N>(pub String, PhantomData<N>);
+
+impl<N> Text<N> {
+    /// A default value for a signature.
+    pub fn of(s: &str) -> Self {
+        Self(s.to_owned(), PhantomData)
+    }
+}
+
+impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Text<N> {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        str_arg(&obj, N::NAME, "a str").map(|s| Self(s, PhantomData))
+    }
+}
+
+/// A pyclass that wraps one core value.
+pub trait Wraps: PyClass {
+    /// The core value.
+    type Inner: Clone;
+    /// The class name for messages ("a Robot").
+    const WHAT: &'static str;
+    /// The wrapped value.
+    fn inner(&self) -> &Self::Inner;
+}
+
+/// The core value inside an instance of one of this module's classes `T`, copied out. A
+/// mutable class that is in use by a running call (a `step_batch` in another thread, a
+/// `__float__` that pickles it) gives a `RuntimeError`, never a panic.
+pub struct Obj<T: Wraps, N>(pub T::Inner, PhantomData<N>);
+
+impl<'a, 'py, T: Wraps, N: Name> FromPyObject<'a, 'py> for Obj<T, N> {
+    type Error = PyErr;
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        let bound = obj
+            .cast::<T>()
+            .map_err(|_| type_error(N::NAME, T::WHAT, type_name(&obj)))?;
+        let r = bound.try_borrow().map_err(|_| in_use(N::NAME))?;
+        Ok(Self(r.inner().clone(), PhantomData))
+    }
+}
