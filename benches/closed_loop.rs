@@ -44,7 +44,7 @@ fn bench(c: &mut Criterion) {
             group.bench_function(name, |b| {
                 b.iter(|| {
                     let tau = ctrl.step(&plant.pose(), &target, &z, &z);
-                    plant.advance(step, &tau);
+                    plant.advance(&tau);
                     step += 1;
                     black_box(tau)
                 })

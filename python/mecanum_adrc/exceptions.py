@@ -1,8 +1,9 @@
 """Exceptions raised by mecanum-adrc.
 
 Every error the package raises on purpose derives from :class:`MecanumAdrcError`. Bad values
-and bad shapes are also :class:`ValueError`, wrong types also :class:`TypeError`, so code that
-catches the builtin exceptions keeps working.
+and bad shapes are also :class:`ValueError`, wrong types also :class:`TypeError`, an object in
+use by another call also :class:`RuntimeError`, so code that catches the builtin exceptions keeps
+working.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ __all__ = [
     "InvalidParameterError",
     "ShapeError",
     "InvalidTypeError",
+    "BusyError",
 ]
 
 
@@ -30,3 +32,9 @@ class ShapeError(MecanumAdrcError, ValueError):
 
 class InvalidTypeError(MecanumAdrcError, TypeError):
     """An argument has the wrong type (for example a string where a number is expected)."""
+
+
+class BusyError(MecanumAdrcError, RuntimeError):
+    """An object is in use by another call: a ``step_batch`` or ``simulate`` running in another
+    thread, or a callback of the same call (a ``__float__`` that pickles the controller). Wait
+    for that call to return; the object is unchanged."""

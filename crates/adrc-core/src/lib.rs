@@ -40,7 +40,9 @@ pub use control::{
     Observer, ObserverGains, ObserverKind, Shaper,
 };
 pub use error::{AdrcError, Result};
-pub use model::{body_to_world, rotation, world_to_body, Kinematics, Robot, Uncertainty, WHEEL_NAMES};
+pub use model::{
+    body_to_world, rotation, world_to_body, Kinematics, Robot, Uncertainty, WHEEL_NAMES,
+};
 pub use num::sign;
 pub use plant::{
     AnyPlant, Contact, Disturbance, EquivalentModel, Integrator, Motor, MotorDatasheet,

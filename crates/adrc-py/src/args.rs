@@ -40,21 +40,62 @@ macro_rules! names {
 pub mod n {
     use super::Name;
     names!(
-        acc, acc_ref, amplitude, anti_windup, back_emf_constant, battery_voltage, body,
-        body_force, c1, c2, c3, coefficient, contact, contact_friction, controller, cutoff, d1,
-        d2, disturbance, dt, dt_max, dt_min, efficiency, encoder_resolution, first,
-        friction, friction_compensation, friction_error, friction_smoothing, full, gains,
-        gear_ratio, goal, gravity, held_scale, imu_noise, inertia, innovation_gate, integrator,
-        jerk, k, k1, k2, mass, mass_error, motor, motor_friction, multipliers, no_load_current,
-        no_load_speed, observer, odometry_noise, omega, out, phase, plant, platform_inertia,
-        pos, pos_ref, q0, rate, rated_voltage, rejection, resistance, robot, roller_damping,
-        rotor_inertia, seed, sensors, shaping_jerk, shaping_rate, slip_velocity, speed_window,
-        stall_torque, start, state, strict, substeps, t, tau, theta, threads, torque_constant,
-        tracker_delay, tracker_noise, trials, twist, v, v0, value, values, vel, vel_ref,
-        viscous_friction, w, wheel_inertia, wheel_radius, wheel_rates, wheel_torques,
-        wheel_inertia_multiplier, wn, world, y, y0, yaw_inertia, zeta, noise, pose_source,
-        encoder_noise, imu_delay, imu_bias, coulomb_friction, voltage, wheel_rate,
-        resistance_multiplier, datasheet,
+        acc,
+        acc_ref,
+        amplitude,
+        anti_windup,
+        battery_voltage,
+        contact,
+        controller,
+        disturbance,
+        dt,
+        dt_max,
+        dt_min,
+        first,
+        friction,
+        friction_compensation,
+        friction_error,
+        full,
+        gains,
+        goal,
+        held_scale,
+        inertia,
+        innovation_gate,
+        integrator,
+        k,
+        mass,
+        mass_error,
+        motor,
+        multipliers,
+        noise,
+        observer,
+        omega,
+        phase,
+        pos,
+        pos_ref,
+        q0,
+        rejection,
+        robot,
+        seed,
+        sensors,
+        shaping_jerk,
+        shaping_rate,
+        start,
+        strict,
+        substeps,
+        t,
+        tau,
+        threads,
+        time,
+        trials,
+        v0,
+        value,
+        values,
+        vel,
+        vel_ref,
+        voltages,
+        y,
+        y0,
     );
 }
 
@@ -92,10 +133,6 @@ impl<N> Vec3<N> {
     /// A default value for a signature.
     pub const fn of(v: [f64; 3]) -> Self {
         Self(v, PhantomData)
-    }
-    /// As a nalgebra vector.
-    pub fn v(&self) -> nalgebra::Vector3<f64> {
-        self.0.into()
     }
 }
 
@@ -248,4 +285,28 @@ impl<'a, 'py, T: Wraps, N: Name> FromPyObject<'a, 'py> for Obj<T, N> {
         let r = bound.try_borrow().map_err(|_| in_use(N::NAME))?;
         Ok(Self(r.inner().clone(), PhantomData))
     }
+}
+
+/// `impl Wraps` for pyclasses with an `inner` field.
+macro_rules! wraps {
+    ($($ty:ty => $inner:ty, $what:literal;)*) => {
+        $(
+            impl Wraps for $ty {
+                type Inner = $inner;
+                const WHAT: &'static str = $what;
+                fn inner(&self) -> &$inner {
+                    &self.inner
+                }
+            }
+        )*
+    };
+}
+
+wraps! {
+    crate::types::PyRobot => adrc_core::Robot, "a Robot";
+    crate::types::PyGains => adrc_core::Gains, "a Gains";
+    crate::wheeled::PyMotor => adrc_core::Motor, "a Motor";
+    crate::wheeled::PyContact => adrc_core::Contact, "a Contact";
+    crate::wheeled::PySensors => adrc_core::Sensors, "a Sensors";
+    crate::wheeled::PyMultipliers => adrc_core::Multipliers, "a Multipliers";
 }

@@ -5,11 +5,11 @@ use nalgebra::Vector3;
 use numpy::{PyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert::{
-    array, array_n3, bool_arg, check_real_dtype, class_arg, out3, per_axis_any, real, rows3,
-    rows3_any, scalar_or, str_arg, vec3_or, vec_n, vec_n_any, write3,
+use crate::args::{
+    n, Flag, Limit, Obj, PerAxisLimit, Real, Rows3, Rows3Any, Text, Vec3, Vec3Any, Wraps,
 };
-use crate::errors::core;
+use crate::convert::{array, array_n3, check_real_dtype, out3, real, write3};
+use crate::errors::{core, in_use};
 use crate::types::{PyGains, PyRobot};
 
 /// ADRC controller: observer (eq. 13), Butterworth filter (eq. 15), control law (eq. 17).
@@ -19,17 +19,21 @@ pub struct PyController {
     pub inner: Controller,
 }
 
+impl Wraps for PyController {
+    type Inner = Controller;
+    const WHAT: &'static str = "a Controller";
+    fn inner(&self) -> &Controller {
+        &self.inner
+    }
+}
+
 // CPython allocates objects with 16-byte alignment; a pyclass holding an over-aligned type
 // would be misplaced (aligned vector loads then fault). Keep the core's types at <= 16.
 const _: () = assert!(std::mem::align_of::<Controller>() <= 16);
 
 /// A measurement that may be off (None) or non-finite: the fault policy handles those.
-fn measurement(y: Option<&Bound<'_, PyAny>>) -> PyResult<Vector3<f64>> {
-    match y {
-        None => Ok(Vector3::repeat(f64::NAN)),
-        Some(o) if o.is_none() => Ok(Vector3::repeat(f64::NAN)),
-        Some(o) => Ok(Vector3::from(vec_n_any::<3>(o, "y")?)),
-    }
+fn measurement(y: Option<Vec3Any<n::y>>) -> Vector3<f64> {
+    y.map_or(Vector3::repeat(f64::NAN), |y| y.0.into())
 }
 
 fn from_state(py: Python<'_>, state: &Bound<'_, PyAny>) -> PyResult<Controller> {
@@ -62,47 +66,40 @@ fn from_state(py: Python<'_>, state: &Bound<'_, PyAny>) -> PyResult<Controller> 
 
 fn policy_from(
     mut p: FaultPolicy,
-    strict: Option<&Bound<'_, PyAny>>,
-    dt_min: Option<&Bound<'_, PyAny>>,
-    dt_max: Option<&Bound<'_, PyAny>>,
-    innovation_gate: Option<&Bound<'_, PyAny>>,
-) -> PyResult<FaultPolicy> {
-    if let Some(o) = strict.filter(|o| !o.is_none()) {
-        p.strict = bool_arg(o, "strict")?;
+    strict: Option<Flag<n::strict>>,
+    dt_min: Option<Real<n::dt_min>>,
+    dt_max: Option<Real<n::dt_max>>,
+    innovation_gate: Option<Limit<n::innovation_gate>>,
+) -> FaultPolicy {
+    if let Some(s) = strict {
+        p.strict = s.0;
     }
-    p.dt_min = scalar_or(dt_min, "dt_min", p.dt_min)?;
-    p.dt_max = scalar_or(dt_max, "dt_max", p.dt_max)?;
-    if let Some(o) = innovation_gate.filter(|o| !o.is_none()) {
-        p.innovation_gate = real(o, "innovation_gate")?;
+    if let Some(x) = dt_min {
+        p.dt_min = x.0;
     }
-    Ok(p)
+    if let Some(x) = dt_max {
+        p.dt_max = x.0;
+    }
+    if let Some(x) = innovation_gate {
+        p.innovation_gate = x.0;
+    }
+    p
 }
 
 impl PyController {
     fn guarded(
         &mut self,
-        y: Option<&Bound<'_, PyAny>>,
-        pos_ref: &Bound<'_, PyAny>,
-        vel_ref: Option<&Bound<'_, PyAny>>,
-        acc_ref: Option<&Bound<'_, PyAny>>,
-        t: Option<&Bound<'_, PyAny>>,
+        y: Option<Vec3Any<n::y>>,
+        pos_ref: Vec3Any<n::pos_ref>,
+        vel_ref: Option<Vec3Any<n::vel_ref>>,
+        acc_ref: Option<Vec3Any<n::acc_ref>>,
+        t: Option<Limit<n::t>>,
     ) -> PyResult<Vector3<f64>> {
-        let y = measurement(y)?;
-        let p = Vector3::from(vec_n::<3>(pos_ref, "pos_ref")?);
-        let v = vec3_or(vel_ref, "vel_ref", [0.0; 3])?;
-        let a = vec3_or(acc_ref, "acc_ref", [0.0; 3])?;
-        let t = match t {
-            Some(o) if !o.is_none() => {
-                if o.is_instance_of::<pyo3::types::PyBool>() {
-                    return Err(crate::errors::type_error("t", "a real number (s)", "bool"));
-                }
-                Some(o.extract::<f64>().map_err(|_| {
-                    crate::errors::type_error("t", "a real number (s)", "another object")
-                })?)
-            }
-            _ => None,
-        };
-        core(self.inner.step_at(&y, &p, &v, &a, t))
+        let y = measurement(y);
+        let p = pos_ref.0.into();
+        let v = vel_ref.map_or([0.0; 3], |v| v.0).into();
+        let a = acc_ref.map_or([0.0; 3], |a| a.0).into();
+        core(self.inner.step_at(&y, &p, &v, &a, t.map(|t| t.0)))
     }
 }
 
@@ -111,43 +108,33 @@ impl PyController {
     #[new]
     #[pyo3(signature = (robot=None, gains=None, dt=None, *, observer=None, rejection=None,
         strict=None, dt_min=None, dt_max=None, innovation_gate=None, shaping_rate=None,
-        shaping_jerk=None))]
+        shaping_jerk=None),
+        text_signature = "(robot=None, gains=None, dt=0.001, *, observer='implicit', \
+        rejection=True, strict=False, dt_min=None, dt_max=None, innovation_gate=None, \
+        shaping_rate=None, shaping_jerk=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        robot: Option<&Bound<'_, PyAny>>,
-        gains: Option<&Bound<'_, PyAny>>,
-        dt: Option<&Bound<'_, PyAny>>,
-        observer: Option<&Bound<'_, PyAny>>,
-        rejection: Option<&Bound<'_, PyAny>>,
-        strict: Option<&Bound<'_, PyAny>>,
-        dt_min: Option<&Bound<'_, PyAny>>,
-        dt_max: Option<&Bound<'_, PyAny>>,
-        innovation_gate: Option<&Bound<'_, PyAny>>,
-        shaping_rate: Option<&Bound<'_, PyAny>>,
-        shaping_jerk: Option<&Bound<'_, PyAny>>,
+        robot: Option<Obj<PyRobot, n::robot>>,
+        gains: Option<Obj<PyGains, n::gains>>,
+        dt: Option<Real<n::dt>>,
+        observer: Option<Text<n::observer>>,
+        rejection: Option<Flag<n::rejection>>,
+        strict: Option<Flag<n::strict>>,
+        dt_min: Option<Real<n::dt_min>>,
+        dt_max: Option<Real<n::dt_max>>,
+        innovation_gate: Option<Limit<n::innovation_gate>>,
+        shaping_rate: Option<PerAxisLimit<n::shaping_rate>>,
+        shaping_jerk: Option<PerAxisLimit<n::shaping_jerk>>,
     ) -> PyResult<Self> {
-        let robot =
-            class_arg::<PyRobot>(robot, "robot", "a Robot")?.map_or_else(Robot::paper, |r| r.inner);
-        let gains =
-            class_arg::<PyGains>(gains, "gains", "a Gains")?.map_or_else(Gains::paper, |g| g.inner);
-        let dt = scalar_or(dt, "dt", ControllerOptions::DEFAULT_DT)?;
-        let observer: ObserverKind = match observer {
-            Some(o) if !o.is_none() => {
-                core(str_arg(o, "observer", "'implicit' or 'explicit'")?.parse())?
-            }
-            _ => ObserverKind::Implicit,
-        };
-        let rejection = match rejection {
-            Some(o) if !o.is_none() => bool_arg(o, "rejection")?,
-            _ => true,
-        };
+        let robot = robot.map_or_else(Robot::paper, |r| r.0);
+        let gains = gains.map_or_else(Gains::paper, |g| g.0);
         let options = ControllerOptions {
-            dt,
-            observer,
-            rejection,
+            dt: dt.map_or(ControllerOptions::DEFAULT_DT, |d| d.0),
+            observer: observer.map_or(Ok(ObserverKind::DEFAULT), |o| core(o.0.parse()))?,
+            rejection: rejection.is_none_or(|r| r.0),
         };
         let mut inner = core(Controller::new(robot, gains, options))?;
-        let policy = policy_from(*inner.policy(), strict, dt_min, dt_max, innovation_gate)?;
+        let policy = policy_from(*inner.policy(), strict, dt_min, dt_max, innovation_gate);
         core(inner.set_policy(policy))?;
         let mut this = Self { inner };
         this.set_shaping(shaping_rate, shaping_jerk)?;
@@ -159,16 +146,11 @@ impl PyController {
     #[pyo3(signature = (rate=None, jerk=None))]
     fn set_shaping(
         &mut self,
-        rate: Option<&Bound<'_, PyAny>>,
-        jerk: Option<&Bound<'_, PyAny>>,
+        rate: Option<PerAxisLimit<n::shaping_rate>>,
+        jerk: Option<PerAxisLimit<n::shaping_jerk>>,
     ) -> PyResult<()> {
-        let limit = |o: Option<&Bound<'_, PyAny>>, name| -> PyResult<[f64; 3]> {
-            match o {
-                Some(o) if !o.is_none() => per_axis_any(o, name),
-                _ => Ok([f64::INFINITY; 3]),
-            }
-        };
-        let (r, j) = (limit(rate, "shaping_rate")?, limit(jerk, "shaping_jerk")?);
+        let off = [f64::INFINITY; 3];
+        let (r, j) = (rate.map_or(off, |r| r.0), jerk.map_or(off, |j| j.0));
         core(self.inner.set_shaping(r, j))
     }
 
@@ -188,10 +170,10 @@ impl PyController {
     #[pyo3(signature = (*, strict=None, dt_min=None, dt_max=None, innovation_gate=None))]
     fn set_policy(
         &mut self,
-        strict: Option<&Bound<'_, PyAny>>,
-        dt_min: Option<&Bound<'_, PyAny>>,
-        dt_max: Option<&Bound<'_, PyAny>>,
-        innovation_gate: Option<&Bound<'_, PyAny>>,
+        strict: Option<Flag<n::strict>>,
+        dt_min: Option<Real<n::dt_min>>,
+        dt_max: Option<Real<n::dt_max>>,
+        innovation_gate: Option<Limit<n::innovation_gate>>,
     ) -> PyResult<()> {
         let policy = policy_from(
             *self.inner.policy(),
@@ -199,23 +181,21 @@ impl PyController {
             dt_min,
             dt_max,
             innovation_gate,
-        )?;
+        );
         core(self.inner.set_policy(policy))
     }
 
     /// Tells the observer the force actually applied over the period the last step started
     /// (after actuator saturation): anti-windup. Call after `step`, before the next one.
-    fn set_applied_force(&mut self, tau: &Bound<'_, PyAny>) -> PyResult<()> {
-        let tau = Vector3::from(vec_n::<3>(tau, "tau")?);
+    fn set_applied_force(&mut self, tau: Vec3<n::tau>) -> PyResult<()> {
+        let tau = core(adrc_core::error::force3("tau", &tau.0))?;
         self.inner.set_applied_force(&tau);
         Ok(())
     }
 
     /// Changes the gains while running, without a jump in the disturbance estimate.
-    fn set_gains(&mut self, gains: &Bound<'_, PyAny>) -> PyResult<()> {
-        let g = class_arg::<PyGains>(Some(gains), "gains", "a Gains")?
-            .ok_or_else(|| crate::errors::type_error("gains", "a Gains", "None"))?;
-        core(self.inner.set_gains(g.inner))
+    fn set_gains(&mut self, gains: Obj<PyGains, n::gains>) -> PyResult<()> {
+        core(self.inner.set_gains(gains.0))
     }
 
     /// The full state as a float64 array (versioned layout), for `restore` and pickling.
@@ -239,7 +219,12 @@ impl PyController {
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (Vec<f64>,))> {
         let ctor = slf.get_type().getattr("from_state")?;
-        Ok((ctor, (slf.borrow().inner.to_flat(),)))
+        let state = slf
+            .try_borrow()
+            .map_err(|_| in_use("controller"))?
+            .inner
+            .to_flat();
+        Ok((ctor, (state,)))
     }
 
     /// Status flags of the last step (0: normal). See `mecanum_adrc.Status`.
@@ -275,30 +260,34 @@ impl PyController {
     }
 
     /// One control period. Returns tau (N, N, N m), world frame.
-    #[pyo3(signature = (y, pos_ref, vel_ref=None, acc_ref=None, *, t=None))]
+    #[pyo3(signature = (y, pos_ref, vel_ref=None, acc_ref=None, *, t=None),
+        text_signature = "($self, y, pos_ref, vel_ref=(0.0, 0.0, 0.0), acc_ref=(0.0, 0.0, 0.0), \
+        *, t=None)")]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        y: Option<&Bound<'py, PyAny>>,
-        pos_ref: &Bound<'py, PyAny>,
-        vel_ref: Option<&Bound<'py, PyAny>>,
-        acc_ref: Option<&Bound<'py, PyAny>>,
-        t: Option<&Bound<'py, PyAny>>,
+        y: Option<Vec3Any<n::y>>,
+        pos_ref: Vec3Any<n::pos_ref>,
+        vel_ref: Option<Vec3Any<n::vel_ref>>,
+        acc_ref: Option<Vec3Any<n::acc_ref>>,
+        t: Option<Limit<n::t>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let tau = self.guarded(y, pos_ref, vel_ref, acc_ref, t)?;
         Ok(array(py, tau.as_slice()))
     }
 
     /// `step` writing tau into `out` (float64, shape (3,)) instead of a new array.
-    #[pyo3(signature = (out, y, pos_ref, vel_ref=None, acc_ref=None, *, t=None))]
+    #[pyo3(signature = (out, y, pos_ref, vel_ref=None, acc_ref=None, *, t=None),
+        text_signature = "($self, out, y, pos_ref, vel_ref=(0.0, 0.0, 0.0), \
+        acc_ref=(0.0, 0.0, 0.0), *, t=None)")]
     fn step_into(
         &mut self,
         out: &Bound<'_, PyAny>,
-        y: Option<&Bound<'_, PyAny>>,
-        pos_ref: &Bound<'_, PyAny>,
-        vel_ref: Option<&Bound<'_, PyAny>>,
-        acc_ref: Option<&Bound<'_, PyAny>>,
-        t: Option<&Bound<'_, PyAny>>,
+        y: Option<Vec3Any<n::y>>,
+        pos_ref: Vec3Any<n::pos_ref>,
+        vel_ref: Option<Vec3Any<n::vel_ref>>,
+        acc_ref: Option<Vec3Any<n::acc_ref>>,
+        t: Option<Limit<n::t>>,
     ) -> PyResult<()> {
         out3(out, "out")?; // before stepping: a bad `out` must not advance the state
         let tau = self.guarded(y, pos_ref, vel_ref, acc_ref, t)?;
@@ -310,63 +299,39 @@ impl PyController {
     fn step_batch<'py>(
         &mut self,
         py: Python<'py>,
-        y: &Bound<'py, PyAny>,
-        pos_ref: &Bound<'py, PyAny>,
-        vel_ref: Option<&Bound<'py, PyAny>>,
-        acc_ref: Option<&Bound<'py, PyAny>>,
+        y: Rows3Any<n::y>,
+        pos_ref: Rows3<n::pos_ref>,
+        vel_ref: Option<Rows3<n::vel_ref>>,
+        acc_ref: Option<Rows3<n::acc_ref>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let y = rows3_any(py, y, "y")?;
-        let p = rows3(py, pos_ref, "pos_ref")?;
-        let n = y.len();
-        let zeros = || vec![0.0; n];
-        let v = match vel_ref {
-            Some(o) if !o.is_none() => rows3(py, o, "vel_ref")?,
-            _ => zeros(),
-        };
-        let a = match acc_ref {
-            Some(o) if !o.is_none() => rows3(py, o, "acc_ref")?,
-            _ => zeros(),
-        };
-        for (name, len) in [
-            ("pos_ref", p.len()),
-            ("vel_ref", v.len()),
-            ("acc_ref", a.len()),
-        ] {
-            if len != n {
-                return Err(crate::errors::shape(
-                    name,
-                    &format!("shape ({}, 3) like y", n / 3),
-                    format!("shape ({}, 3)", len / 3),
-                ));
-            }
-        }
+        let (y, p) = (y.0, pos_ref.0);
+        let (v, a) = (vel_ref.map(|v| v.0), acc_ref.map(|a| a.0));
         let ctrl = &mut self.inner;
-        let tau = core(py.detach(|| ctrl.step_batch(&y, &p, &v, &a)))?;
+        let tau = core(py.detach(|| ctrl.step_batch(&y, &p, v.as_deref(), a.as_deref())))?;
         array_n3(py, tau)
     }
 
-    /// Bumpless reset at pose y0 (default: keep the disturbance estimate); `full=True` goes back
-    /// to the constructed state at y0, v0.
-    #[pyo3(signature = (y0=None, v0=None, *, full=None))]
+    /// Bumpless reset at pose y0 (the disturbance estimate is kept); `full=True` goes back to
+    /// the constructed state at y0, v0.
+    #[pyo3(signature = (y0=None, v0=None, *, full=None),
+        text_signature = "($self, y0=(0.0, 0.0, 0.0), v0=None, *, full=False)")]
     fn reset(
         &mut self,
-        y0: Option<&Bound<'_, PyAny>>,
-        v0: Option<&Bound<'_, PyAny>>,
-        full: Option<&Bound<'_, PyAny>>,
+        y0: Option<Vec3<n::y0>>,
+        v0: Option<Vec3<n::v0>>,
+        full: Option<Flag<n::full>>,
     ) -> PyResult<()> {
-        let full = match full {
-            Some(o) if !o.is_none() => bool_arg(o, "full")?,
-            _ => false,
-        };
-        let y0 = vec3_or(y0, "y0", [0.0; 3])?;
+        let y0 = core(adrc_core::error::signal3(
+            "y0",
+            &y0.map_or([0.0; 3], |y| y.0),
+        ))?;
+        let full = full.is_some_and(|f| f.0);
+        let v0 = v0
+            .map(|v| core(adrc_core::error::signal3("v0", &v.0)))
+            .transpose()?;
         if full {
-            let v0 = vec3_or(v0, "v0", [0.0; 3])?;
-            self.inner.reset(&y0, &v0);
+            self.inner.reset(&y0, &v0.unwrap_or_else(Vector3::zeros));
         } else {
-            let v0 = match v0 {
-                Some(v) if !v.is_none() => Some(Vector3::from(vec_n::<3>(v, "v0")?)),
-                _ => None,
-            };
             self.inner.rebase(&y0, v0.as_ref());
         }
         Ok(())

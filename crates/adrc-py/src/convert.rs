@@ -8,7 +8,7 @@ use pyo3::types::{PyBool, PyBytes, PyFloat, PyInt, PyList, PyString, PyTuple};
 
 use crate::errors::{core, shape, type_error, InvalidParameterError};
 
-fn type_name(obj: &Bound<'_, PyAny>) -> String {
+pub fn type_name(obj: &Bound<'_, PyAny>) -> String {
     obj.get_type()
         .name()
         .map(|n| n.to_string())
@@ -216,16 +216,6 @@ pub fn vec_n_any<const N: usize>(obj: &Bound<'_, PyAny>, name: &'static str) -> 
     Ok(out)
 }
 
-/// A generalized force (N, N, N m): finite and within `MAX_GAIN` (1e12) per axis.
-pub fn force3(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vector3<f64>> {
-    let v = vec_n::<3>(obj, name)?;
-    let m = adrc_core::error::MAX_GAIN;
-    for x in v {
-        core(adrc_core::error::within(name, x, -m, m, "(N, N, N m)"))?;
-    }
-    Ok(Vector3::from(v))
-}
-
 /// A 3-vector; `None` gives `default`.
 pub fn vec3_or(
     obj: Option<&Bound<'_, PyAny>>,
@@ -393,14 +383,6 @@ impl<'py> Given<'py> {
         }
     }
 
-    /// A `bool`; absent gives `default`, `None` is a type error.
-    pub fn flag(&self, name: &'static str, default: bool) -> PyResult<bool> {
-        match self {
-            Self::Absent => Ok(default),
-            Self::Obj(o) => bool_arg(o, name),
-        }
-    }
-
     /// A `str`; absent gives `default`, `None` is a type error.
     pub fn string(&self, name: &'static str, expected: &str, default: &str) -> PyResult<String> {
         match self {
@@ -445,4 +427,17 @@ pub fn count_or(
             "{name} must be an integer in [0, {max}], got {i}"
         ))),
     }
+}
+
+/// A non-negative integer argument (Python or numpy int, not bool) that fits in 64 bits.
+pub fn count(o: &Bound<'_, PyAny>, name: &'static str) -> PyResult<u64> {
+    let Some(i) = as_int(o)? else {
+        return Err(type_error(name, "an integer", type_name(o)));
+    };
+    i.extract::<u64>().map_err(|_| {
+        InvalidParameterError::new_err(format!(
+            "{name} must be an integer in [0, {}], got {i}",
+            u64::MAX
+        ))
+    })
 }

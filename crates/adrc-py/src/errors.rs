@@ -6,6 +6,7 @@ use pyo3::prelude::*;
 pyo3::import_exception!(mecanum_adrc.exceptions, InvalidParameterError);
 pyo3::import_exception!(mecanum_adrc.exceptions, ShapeError);
 pyo3::import_exception!(mecanum_adrc.exceptions, InvalidTypeError);
+pyo3::import_exception!(mecanum_adrc.exceptions, BusyError);
 
 /// Newtype so that `?` turns a core error into the right Python exception.
 pub struct PyAdrcError(pub AdrcError);
@@ -21,6 +22,7 @@ impl From<PyAdrcError> for PyErr {
         let msg = e.0.to_string();
         match e.0 {
             AdrcError::Shape { .. } => ShapeError::new_err(msg),
+            AdrcError::OutOfMemory { .. } => pyo3::exceptions::PyMemoryError::new_err(msg),
             AdrcError::NonFinite { .. }
             | AdrcError::NonPositive { .. }
             | AdrcError::Negative { .. }
@@ -43,4 +45,13 @@ pub fn shape(name: &str, expected: &str, got: impl std::fmt::Display) -> PyErr {
 /// An `InvalidTypeError` naming the argument.
 pub fn type_error(name: &str, expected: &str, got: impl std::fmt::Display) -> PyErr {
     InvalidTypeError::new_err(format!("{name} must be {expected}, got {got}"))
+}
+
+/// A `BusyError` (a `RuntimeError`): the object is in use by another call (a `step_batch` in
+/// another thread, or a callback of this very call).
+pub fn in_use(name: &str) -> PyErr {
+    BusyError::new_err(format!(
+        "{name} is in use by another call (a step_batch or simulate in another thread, or a \
+         callback of this call); wait for it to return"
+    ))
 }

@@ -3,11 +3,13 @@
 
 use pyo3::prelude::*;
 
+mod args;
 mod control;
 mod convert;
 mod errors;
 mod filter;
 mod montecarlo;
+mod pickle;
 mod plant;
 mod types;
 mod wheeled;

@@ -1,109 +1,69 @@
-//! `monte_carlo`: seeded trials in parallel in the core, GIL released.
+//! `monte_carlo_trials`: seeded randomized trials in parallel in the core, GIL released.
 
-use adrc_core::{
-    monte_carlo, Controller, Move, Noisy, PaperPlant, Randomization, Reference, WheeledPlant,
-};
+use adrc_core::{monte_carlo_randomized, Move, Randomization, Reference};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::args::{n, Count, Obj, PerAxis, Real, Rows3, Vec3};
 use crate::control::PyController;
-use crate::convert::{per_axis, rows3, vec_n};
-use crate::errors::{core, type_error};
-use crate::plant::{check_dt, PyPaperPlant};
-use crate::wheeled::PyWheeledPlant;
+use crate::errors::core;
+use crate::plant::PlantArg;
 
 /// Runs trials `first .. first + trials`; returns a dict of per-trial metric arrays.
 #[pyfunction]
 #[pyo3(signature = (controller, plant, pos, vel, acc, *, start, goal, held_scale, trials,
-    seed=0, first=0, threads=None, mass=0.0, inertia=0.0, friction=0.0, motor=0.0,
-    disturbance=None, noise=None))]
+    seed=Count::of(0), first=Count::of(0), threads=None, mass=Real::of(0.0),
+    inertia=Real::of(0.0), friction=Real::of(0.0), motor=Real::of(0.0),
+    disturbance=None, noise=None),
+    text_signature = "(controller, plant, pos, vel, acc, *, start, goal, held_scale, trials, \
+    seed=0, first=0, threads=None, mass=0.0, inertia=0.0, friction=0.0, motor=0.0, \
+    disturbance=None, noise=None)")]
 #[allow(clippy::too_many_arguments)]
 pub fn monte_carlo_trials<'py>(
     py: Python<'py>,
-    controller: &Bound<'py, PyAny>,
-    plant: &Bound<'py, PyAny>,
-    pos: &Bound<'py, PyAny>,
-    vel: &Bound<'py, PyAny>,
-    acc: &Bound<'py, PyAny>,
-    start: &Bound<'py, PyAny>,
-    goal: &Bound<'py, PyAny>,
-    held_scale: &Bound<'py, PyAny>,
-    trials: usize,
-    seed: u64,
-    first: usize,
-    threads: Option<usize>,
-    mass: f64,
-    inertia: f64,
-    friction: f64,
-    motor: f64,
-    disturbance: Option<&Bound<'py, PyAny>>,
-    noise: Option<&Bound<'py, PyAny>>,
+    controller: Obj<PyController, n::controller>,
+    plant: PlantArg,
+    pos: Rows3<n::pos>,
+    vel: Rows3<n::vel>,
+    acc: Rows3<n::acc>,
+    start: Vec3<n::start>,
+    goal: Vec3<n::goal>,
+    held_scale: PerAxis<n::held_scale>,
+    trials: Count<n::trials>,
+    seed: Count<n::seed>,
+    first: Count<n::first>,
+    threads: Option<Count<n::threads>>,
+    mass: Real<n::mass>,
+    inertia: Real<n::inertia>,
+    friction: Real<n::friction>,
+    motor: Real<n::motor>,
+    disturbance: Option<PerAxis<n::disturbance>>,
+    noise: Option<PerAxis<n::noise>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let ctrl: Controller =
-        crate::convert::class_arg::<PyController>(Some(controller), "controller", "a Controller")?
-            .ok_or_else(|| type_error("controller", "a Controller", "None"))?
-            .inner;
-    let (p, v, a) = (
-        rows3(py, pos, "pos")?,
-        rows3(py, vel, "vel")?,
-        rows3(py, acc, "acc")?,
-    );
-    let mv = core(Move::new(
-        vec_n::<3>(start, "start")?,
-        vec_n::<3>(goal, "goal")?,
-        per_axis(held_scale, "held_scale")?,
-    ))?;
-    let axis_or_zero = |o: Option<&Bound<'py, PyAny>>, name| match o {
-        Some(o) if !o.is_none() => per_axis(o, name),
-        _ => Ok([0.0; 3]),
-    };
+    let mv = core(Move::new(start.0, goal.0, held_scale.0))?;
     let rnd = core(Randomization::new(
-        mass,
-        inertia,
-        friction,
-        motor,
-        axis_or_zero(disturbance, "disturbance")?,
-        axis_or_zero(noise, "noise")?,
+        mass.0,
+        inertia.0,
+        friction.0,
+        motor.0,
+        disturbance.map_or([0.0; 3], |d| d.0),
+        noise.map_or([0.0; 3], |x| x.0),
     ))?;
-    let noise = rnd.noise;
-    let result = if let Ok(pp) = plant.cast::<PyPaperPlant>() {
-        let pp = pp.borrow();
-        check_dt(&ctrl, pp.dt)?;
-        let (robot, base, dt) = (pp.robot, pp.inner.config().clone(), pp.dt);
-        py.detach(|| {
-            let reference = Reference::new(&p, &v, &a)?;
-            monte_carlo(first, trials, seed, threads, &reference, &mv, |rng, _| {
-                let (cfg, noise_seed) = rnd.draw_paper(&robot, &base, rng)?;
-                let plant =
-                    Noisy::new(PaperPlant::new(&robot, cfg, dt)?, noise.into(), noise_seed)?;
-                Ok((ctrl, plant))
-            })
-        })
-    } else if let Ok(wp) = plant.cast::<PyWheeledPlant>() {
-        let wp = wp.borrow();
-        check_dt(&ctrl, wp.dt)?;
-        let (robot, base, dt) = (*wp.inner.robot(), *wp.inner.config(), wp.dt);
-        py.detach(|| {
-            let reference = Reference::new(&p, &v, &a)?;
-            monte_carlo(first, trials, seed, threads, &reference, &mv, |rng, _| {
-                let cfg = rnd.draw_wheeled(&base, rng);
-                let noise_seed = rng.next_u64();
-                let plant = Noisy::new(
-                    WheeledPlant::new(&robot, cfg, dt)?,
-                    noise.into(),
-                    noise_seed,
-                )?;
-                Ok((ctrl, plant))
-            })
-        })
-    } else {
-        return Err(type_error(
-            "plant",
-            "a PaperPlant or a WheeledPlant",
-            plant.get_type().name()?,
-        ));
-    };
+    let (ctrl, prototype) = (controller.0, plant.0);
+    let (p, v, a) = (pos.0, vel.0, acc.0);
+    let range = core(adrc_core::sim::montecarlo::trial_range(
+        first.0,
+        trials.0,
+        threads.map(|t| t.0),
+    ))?;
+    let result = py.detach(|| {
+        let reference = Reference::new(&p, &v, &a)?;
+        let (first, trials, threads) = range;
+        monte_carlo_randomized(
+            &ctrl, &prototype, &rnd, first, trials, seed.0, threads, &reference, &mv,
+        )
+    });
     let rows = core(result)?;
     let out = PyDict::new(py);
     let n = rows.len();

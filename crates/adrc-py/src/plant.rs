@@ -54,7 +54,7 @@ impl PyDisturbance {
     }
     /// `value` (N, N, N m) from `time` (s) on, zero before.
     #[staticmethod]
-    fn step(time: Real<n::t>, value: PerAxis<n::value>) -> PyResult<Self> {
+    fn step(time: Real<n::time>, value: PerAxis<n::value>) -> PyResult<Self> {
         Self::checked(Disturbance::Step {
             time: time.0,
             value: value.0.into(),
@@ -62,17 +62,16 @@ impl PyDisturbance {
     }
     /// `amplitude * sin(omega t + phase)` per axis (N; rad/s; rad).
     #[staticmethod]
-    #[pyo3(signature = (amplitude, omega, phase=PerAxis::of([0.0; 3])),
-        text_signature = "(amplitude, omega, phase=0.0)")]
+    #[pyo3(signature = (amplitude, omega, phase=None))]
     fn sine(
         amplitude: PerAxis<n::amplitude>,
         omega: PerAxis<n::omega>,
-        phase: PerAxis<n::phase>,
+        phase: Option<PerAxis<n::phase>>,
     ) -> PyResult<Self> {
         Self::checked(Disturbance::Sine {
             amplitude: amplitude.0.into(),
             omega: omega.0.into(),
-            phase: phase.0.into(),
+            phase: phase.map_or([0.0; 3], |p| p.0).into(),
         })
     }
     /// Row k of an (N, 3) array held over control period k; the last row after the end.
@@ -94,14 +93,14 @@ impl PyDisturbance {
     }
 
     /// delta (N, N, N m) at time `t` (s) in control period `k`.
-    #[pyo3(signature = (t, k=Count::of(0)), text_signature = "($self, t, k=0)")]
+    #[pyo3(signature = (t, k=None), text_signature = "($self, t, k=0)")]
     fn at<'py>(
         &self,
         py: Python<'py>,
         t: Real<n::t>,
-        k: Count<n::k>,
+        k: Option<Count<n::k>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let k = usize::try_from(k.0).unwrap_or(usize::MAX);
+        let k = usize::try_from(k.map_or(0, |k| k.0)).unwrap_or(usize::MAX);
         Ok(array(py, self.inner.at(k, t.0).as_slice()))
     }
 
@@ -131,12 +130,23 @@ macro_rules! plant_class {
         #[pymethods]
         impl $ty {
             /// Pose q0 (m, m, rad) and velocity v0 (m/s, m/s, rad/s); the clock back to 0.
-            #[pyo3(signature = (q0=Vec3::of([0.0; 3]), v0=Vec3::of([0.0; 3])),
+            #[pyo3(signature = (q0=None, v0=None),
                 text_signature = "($self, q0=(0.0, 0.0, 0.0), v0=(0.0, 0.0, 0.0))")]
-            fn reset(&mut self, q0: Vec3<n::q0>, v0: Vec3<n::v0>) -> PyResult<()> {
-                core(adrc_core::error::signal3("q0", &q0.0))?;
-                core(adrc_core::error::signal3("v0", &v0.0))?;
-                self.inner.reset(&q0.v(), &v0.v());
+            fn reset(
+                &mut self,
+                q0: Option<$crate::args::Vec3<$crate::args::n::q0>>,
+                v0: Option<$crate::args::Vec3<$crate::args::n::v0>>,
+            ) -> PyResult<()> {
+                let zero = [0.0; 3];
+                let q0 = $crate::errors::core(adrc_core::error::signal3(
+                    "q0",
+                    &q0.map_or(zero, |q| q.0),
+                ))?;
+                let v0 = $crate::errors::core(adrc_core::error::signal3(
+                    "v0",
+                    &v0.map_or(zero, |v| v.0),
+                ))?;
+                adrc_core::Plant::reset(&mut self.inner, &q0, &v0);
                 Ok(())
             }
 
@@ -145,36 +155,36 @@ macro_rules! plant_class {
             fn advance<'py>(
                 &mut self,
                 py: Python<'py>,
-                tau: Vec3<n::tau>,
-            ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-                let tau = core(adrc_core::error::force3("tau", &tau.0))?;
-                Ok(array(py, self.inner.advance(&tau).as_slice()))
+                tau: $crate::args::Vec3<$crate::args::n::tau>,
+            ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+                let tau = $crate::errors::core(adrc_core::error::force3("tau", &tau.0))?;
+                Ok($crate::convert::array(py, adrc_core::Plant::advance(&mut self.inner, &tau).as_slice()))
             }
 
             /// What the sensors report now (m, m, rad).
-            fn measure<'py>(&mut self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-                array(py, self.inner.measure().as_slice())
+            fn measure<'py>(&mut self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+                $crate::convert::array(py, self.inner.measure().as_slice())
             }
 
             /// True lumped disturbance Gamma (N, N, N m) now, under `tau`.
             fn lumped_disturbance<'py>(
                 &self,
                 py: Python<'py>,
-                tau: Vec3<n::tau>,
-            ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-                let tau = core(adrc_core::error::force3("tau", &tau.0))?;
-                Ok(array(py, self.inner.lumped_disturbance(&tau).as_slice()))
+                tau: $crate::args::Vec3<$crate::args::n::tau>,
+            ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+                let tau = $crate::errors::core(adrc_core::error::force3("tau", &tau.0))?;
+                Ok($crate::convert::array(py, self.inner.lumped_disturbance(&tau).as_slice()))
             }
 
             /// Pose (m, m, rad).
             #[getter]
-            fn pose<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-                array(py, self.inner.pose().as_slice())
+            fn pose<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+                $crate::convert::array(py, self.inner.pose().as_slice())
             }
             /// Velocity (m/s, m/s, rad/s).
             #[getter]
-            fn velocity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-                array(py, self.inner.velocity().as_slice())
+            fn velocity<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+                $crate::convert::array(py, self.inner.velocity().as_slice())
             }
             /// Time since the last reset (s).
             #[getter]
@@ -188,8 +198,8 @@ macro_rules! plant_class {
             }
             /// The nominal robot.
             #[getter]
-            fn robot(&self) -> PyRobot {
-                PyRobot {
+            fn robot(&self) -> $crate::types::PyRobot {
+                $crate::types::PyRobot {
                     inner: *self.inner.robot(),
                 }
             }
@@ -203,24 +213,28 @@ pub(crate) use plant_class;
 plant_class!(PyPaperPlant {
     #[new]
     #[pyo3(signature = (robot=None, *, dt=Real::of(adrc_core::ControllerOptions::DEFAULT_DT),
-        mass_error=Vec3::of([0.0; 3]), friction_error=Vec3::of([0.0; 3]), disturbance=None,
+        mass_error=None, friction_error=None, disturbance=None,
         integrator=Text::of(PaperPlantConfig::DEFAULT_INTEGRATOR.name()),
         substeps=Count::of(PaperPlantConfig::DEFAULT_SUBSTEPS as u64)),
-        text_signature = "(robot=None, *, dt=0.001, mass_error=(0.0, 0.0, 0.0), \
-        friction_error=(0.0, 0.0, 0.0), disturbance=None, integrator='rk4', substeps=10)")]
+        text_signature = "(robot=None, *, dt=0.001, mass_error=None, friction_error=None, \
+        disturbance=None, integrator='rk4', substeps=10)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         robot: Option<Obj<PyRobot, n::robot>>,
         dt: Real<n::dt>,
-        mass_error: Vec3<n::mass_error>,
-        friction_error: Vec3<n::friction_error>,
+        mass_error: Option<Vec3<n::mass_error>>,
+        friction_error: Option<Vec3<n::friction_error>>,
         disturbance: Option<Obj<PyDisturbance, n::disturbance>>,
         integrator: Text<n::integrator>,
         substeps: Count<n::substeps>,
     ) -> PyResult<Self> {
         let robot = robot.map_or_else(Robot::paper, |r| r.0);
         let config = PaperPlantConfig {
-            uncertainty: core(Uncertainty::new(&robot, mass_error.0, friction_error.0))?,
+            uncertainty: core(Uncertainty::new(
+                &robot,
+                mass_error.map_or([0.0; 3], |m| m.0),
+                friction_error.map_or([0.0; 3], |f| f.0),
+            ))?,
             disturbance: disturbance.map(|d| d.0).unwrap_or_default(),
             integrator: core(integrator.0.parse::<Integrator>())?,
             substeps: usize::try_from(substeps.0).unwrap_or(usize::MAX),

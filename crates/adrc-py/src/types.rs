@@ -7,6 +7,7 @@ use pyo3::prelude::*;
 
 use crate::convert::{array, class_arg, per_axis, scalar, scalar_or, vec3_or, vec_n};
 use crate::errors::core;
+use crate::pickle::reduce_kw;
 
 /// Physical parameters of a four-wheel Mecanum robot (defaults: the paper's robot).
 #[pyclass(name = "Robot", module = "mecanum_adrc._core", frozen)]
@@ -110,11 +111,7 @@ impl PyRobot {
         kw.set_item("platform_inertia", r.platform_inertia())?;
         kw.set_item("wheel_inertia", r.wheel_inertia())?;
         kw.set_item("friction", r.friction().as_slice().to_vec())?;
-        let functools = py.import("functools")?;
-        let partial = functools
-            .getattr("partial")?
-            .call((slf.get_type(),), Some(&kw))?;
-        Ok((partial, (), py.None().into_bound(py)))
+        reduce_kw(slf, kw)
     }
 }
 
@@ -242,11 +239,7 @@ impl PyGains {
         kw.set_item("cutoff", v(g.cutoff))?;
         kw.set_item("k1", v(g.k1))?;
         kw.set_item("k2", v(g.k2))?;
-        let partial = py
-            .import("functools")?
-            .getattr("partial")?
-            .call((slf.get_type(),), Some(&kw))?;
-        Ok((partial, (), py.None().into_bound(py)))
+        reduce_kw(slf, kw)
     }
 }
 

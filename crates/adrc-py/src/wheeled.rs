@@ -8,22 +8,12 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{array, class_arg, count_or, scalar, scalar_or, vec3_or, vec_n, Given};
-use crate::errors::{core, InvalidParameterError};
+use crate::args::{n, Count, Flag, Obj, Real, Vec4, Wraps};
+use crate::convert::{array, count_or, scalar, scalar_or, Given};
+use crate::errors::core;
+use crate::pickle::reduce_kw;
+use crate::plant::plant_class;
 use crate::types::PyRobot;
-
-/// A `functools.partial(type(self), **kwargs)` reduction, for pickling frozen classes.
-fn reduce_kw<'py, T: pyo3::PyClass>(
-    slf: &Bound<'py, T>,
-    kw: Bound<'py, PyDict>,
-) -> PyResult<(Bound<'py, PyAny>, (), Bound<'py, PyAny>)> {
-    let py = slf.py();
-    let partial = py
-        .import("functools")?
-        .getattr("partial")?
-        .call((slf.as_any().get_type(),), Some(&kw))?;
-    Ok((partial, (), py.None().into_bound(py)))
-}
 
 /// Physical constants of one DC gear motor (SI; "motor shaft" before the gearbox).
 #[pyclass(name = "Motor", module = "mecanum_adrc._core", frozen)]
@@ -536,144 +526,62 @@ impl PyMultipliers {
 #[derive(Clone)]
 pub struct PyWheeledPlant {
     pub inner: WheeledPlant,
-    pub dt: f64,
-    k: usize,
+}
+
+impl Wraps for PyWheeledPlant {
+    type Inner = WheeledPlant;
+    const WHAT: &'static str = "a WheeledPlant";
+    fn inner(&self) -> &WheeledPlant {
+        &self.inner
+    }
 }
 
 fn arr4<'py>(py: Python<'py>, v: &[f64; 4]) -> Bound<'py, PyArray1<f64>> {
     array(py, v)
 }
 
-#[pymethods]
-impl PyWheeledPlant {
+plant_class!(PyWheeledPlant {
     #[new]
-    #[pyo3(signature = (robot=None, *, dt=Given::Absent, motor=None, contact=None, sensors=None,
-        multipliers=None, battery_voltage=None, friction_compensation=Given::Absent,
-        substeps=None, seed=None),
+    #[pyo3(signature = (robot=None, *, dt=Real::of(adrc_core::ControllerOptions::DEFAULT_DT),
+        motor=None, contact=None, sensors=None, multipliers=None,
+        battery_voltage=None, friction_compensation=Flag::of(true), substeps=None, seed=None),
         text_signature = "(robot=None, *, dt=0.001, motor=None, contact=None, sensors=None, \
-        multipliers=None, battery_voltage=None, friction_compensation=True, substeps=None, \
-        seed=None)")]
+        multipliers=None, battery_voltage=12.0, friction_compensation=True, substeps=10, \
+        seed=0)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        robot: Option<&Bound<'_, PyAny>>,
-        dt: Given<'_>,
-        motor: Option<&Bound<'_, PyAny>>,
-        contact: Option<&Bound<'_, PyAny>>,
-        sensors: Option<&Bound<'_, PyAny>>,
-        multipliers: Option<&Bound<'_, PyAny>>,
-        battery_voltage: Option<&Bound<'_, PyAny>>,
-        friction_compensation: Given<'_>,
-        substeps: Option<&Bound<'_, PyAny>>,
-        seed: Option<&Bound<'_, PyAny>>,
+        robot: Option<Obj<PyRobot, n::robot>>,
+        dt: Real<n::dt>,
+        motor: Option<Obj<PyMotor, n::motor>>,
+        contact: Option<Obj<PyContact, n::contact>>,
+        sensors: Option<Obj<PySensors, n::sensors>>,
+        multipliers: Option<Obj<PyMultipliers, n::multipliers>>,
+        battery_voltage: Option<Real<n::battery_voltage>>,
+        friction_compensation: Flag<n::friction_compensation>,
+        substeps: Option<Count<n::substeps>>,
+        seed: Option<Count<n::seed>>,
     ) -> PyResult<Self> {
-        let robot = class_arg::<PyRobot>(robot, "robot", "a Robot or None")?
-            .map(|r| r.inner)
-            .unwrap_or_else(Robot::paper);
-        let dt = dt.scalar("dt", 1e-3)?;
+        let robot = robot.map_or_else(Robot::paper, |r| r.0);
         let d = WheeledPlantConfig::default();
-        let motor = class_arg::<PyMotor>(motor, "motor", "a Motor or None")?;
-        let contact = class_arg::<PyContact>(contact, "contact", "a Contact or None")?;
-        let sensors = class_arg::<PySensors>(sensors, "sensors", "a Sensors or None")?;
-        let multipliers =
-            class_arg::<PyMultipliers>(multipliers, "multipliers", "a Multipliers or None")?;
-        let battery_voltage = scalar_or(battery_voltage, "battery_voltage", d.battery_voltage)?;
-        let friction_compensation =
-            friction_compensation.flag("friction_compensation", d.friction_compensation)?;
-        let substeps = count_or(substeps, "substeps", d.substeps as u64, 1_000_000)?;
-        if substeps == 0 {
-            return Err(InvalidParameterError::new_err(
-                "substeps must be >= 1, got 0",
-            ));
-        }
         let config = WheeledPlantConfig {
-            motor: motor.map(|m| m.inner).unwrap_or(d.motor),
-            contact: contact.map(|c| c.inner).unwrap_or(d.contact),
-            sensors: sensors.map(|s| s.inner).unwrap_or(d.sensors),
-            multipliers: multipliers.map(|m| m.inner).unwrap_or(d.multipliers),
-            battery_voltage,
-            friction_compensation,
-            substeps: substeps as usize,
-            seed: count_or(seed, "seed", 0, u64::MAX)?,
+            motor: motor.map_or(d.motor, |m| m.0),
+            contact: contact.map_or(d.contact, |c| c.0),
+            sensors: sensors.map_or(d.sensors, |s| s.0),
+            multipliers: multipliers.map_or(d.multipliers, |m| m.0),
+            battery_voltage: battery_voltage.map_or(d.battery_voltage, |v| v.0),
+            friction_compensation: friction_compensation.0,
+            substeps: substeps.map_or(d.substeps, |s| usize::try_from(s.0).unwrap_or(usize::MAX)),
+            seed: seed.map_or(d.seed, |s| s.0),
         };
-        let inner = core(WheeledPlant::new(&robot, config, dt))?;
-        Ok(Self { inner, dt, k: 0 })
-    }
-
-    /// Pose q0 (m, m, rad) and velocity v0 (default 0); time, sensors and noise back to start.
-    #[pyo3(signature = (q0=None, v0=None))]
-    fn reset(
-        &mut self,
-        q0: Option<&Bound<'_, PyAny>>,
-        v0: Option<&Bound<'_, PyAny>>,
-    ) -> PyResult<()> {
-        let q0 = vec3_or(q0, "q0", [0.0; 3])?;
-        let v0 = vec3_or(v0, "v0", [0.0; 3])?;
-        self.inner.reset(&q0, &v0);
-        self.k = 0;
-        Ok(())
-    }
-
-    /// One control period with the generalized force `tau` (N, N, N m, world) demanded;
-    /// returns the force the driver reports as applied (differs from tau under saturation).
-    fn advance<'py>(
-        &mut self,
-        py: Python<'py>,
-        tau: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let tau = crate::convert::force3(tau, "tau")?;
-        let applied = self.inner.advance(self.k, &tau);
-        self.k += 1;
-        Ok(array(py, applied.as_slice()))
+        let inner = core(WheeledPlant::new(&robot, config, dt.0))?;
+        Ok(Self { inner })
     }
 
     /// One control period with the four armature voltages (V) held, clipped to the battery.
-    fn advance_voltages(&mut self, voltages: &Bound<'_, PyAny>) -> PyResult<()> {
-        let v = vec_n::<4>(voltages, "voltages")?;
-        self.inner.advance_voltages(&v);
-        self.k += 1;
-        Ok(())
+    fn advance_voltages(&mut self, voltages: Vec4<n::voltages>) {
+        self.inner.advance_voltages(&voltages.0);
     }
 
-    /// The pose measurement of the current period (m, m, rad).
-    fn measure<'py>(&mut self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        array(py, self.inner.measure(self.k).as_slice())
-    }
-
-    /// Gamma = M qdd + mu qd - tau_applied (N, N, N m) now, under `tau`, nominal M and mu.
-    fn lumped_disturbance<'py>(
-        &self,
-        py: Python<'py>,
-        tau: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let tau = crate::convert::force3(tau, "tau")?;
-        Ok(array(
-            py,
-            self.inner.lumped_disturbance(self.k, &tau).as_slice(),
-        ))
-    }
-
-    #[getter]
-    fn pose<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        array(py, self.inner.pose().as_slice())
-    }
-    #[getter]
-    fn velocity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        array(py, self.inner.velocity().as_slice())
-    }
-    #[getter]
-    fn time(&self) -> f64 {
-        self.k as f64 * self.dt
-    }
-    #[getter]
-    fn dt(&self) -> f64 {
-        self.dt
-    }
-    #[getter]
-    fn robot(&self) -> PyRobot {
-        PyRobot {
-            inner: *self.inner.robot(),
-        }
-    }
     #[getter]
     fn motor(&self) -> PyMotor {
         PyMotor {
@@ -796,11 +704,11 @@ impl PyWheeledPlant {
         let c = self.inner.config();
         format!(
             "WheeledPlant(dt={}, battery_voltage={}, substeps={}, seed={}, source='{}')",
-            self.dt,
+            self.inner.dt(),
             c.battery_voltage,
             c.substeps,
             c.seed,
             c.sensors.source.name()
         )
     }
-}
+});

@@ -3,12 +3,12 @@
 
 use nalgebra::Vector3;
 
-use crate::error::{finite, period, within, AdrcError, Result, MAX_SIGNAL};
 use super::faults::{self, status, FaultPolicy};
 use super::gains::{ControllerOptions, Gains};
 use super::kernel::{self, axes, lanes, Coeffs, Inputs, State};
 use super::observer::ObserverKind;
 use super::shaping::Shaper;
+use crate::error::{finite, period, within, AdrcError, Result, MAX_SIGNAL};
 use crate::model::Robot;
 
 /// The full ADRC loop for the three axes. `step` never allocates and cannot fail.
@@ -313,23 +313,47 @@ impl Controller {
         &self.shaper
     }
 
-    /// [`Self::step_at`] (without timestamps) once per row of flat row-major `N x 3` slices;
-    /// returns the forces, `N x 3` row-major. Rows beyond the shortest slice are ignored.
+    /// [`Self::step_at`] (without timestamps) once per row of flat row-major `N x 3` slices
+    /// (`vel` and `acc` zero when `None`); returns the forces, `N x 3` row-major.
     ///
     /// # Errors
-    /// As [`Self::step_at`]; the rows before the failing one have been applied.
+    /// Slices of different lengths or not a multiple of 3; an output that does not fit in
+    /// memory; as [`Self::step_at`] (the rows before the failing one have been applied).
     pub fn step_batch(
         &mut self,
         y: &[f64],
         pos: &[f64],
-        vel: &[f64],
-        acc: &[f64],
+        vel: Option<&[f64]>,
+        acc: Option<&[f64]>,
     ) -> Result<Vec<f64>> {
-        let n = y.len().min(pos.len()).min(vel.len()).min(acc.len()) / 3;
+        let len = y.len();
+        if len % 3 != 0 {
+            return Err(AdrcError::Shape {
+                name: "y",
+                expected: "shape (N, 3)".into(),
+                got: format!("{len} values"),
+            });
+        }
+        for (name, a) in [("pos_ref", Some(pos)), ("vel_ref", vel), ("acc_ref", acc)] {
+            if let Some(a) = a.filter(|a| a.len() != len) {
+                return Err(AdrcError::Shape {
+                    name,
+                    expected: format!("shape ({}, 3) like y", len / 3),
+                    got: format!("shape ({}, 3)", a.len() / 3),
+                });
+            }
+        }
+        let mut out = Vec::new();
+        out.try_reserve_exact(len)
+            .map_err(|_| AdrcError::OutOfMemory {
+                name: "step_batch",
+                bytes: len as f64 * 8.0,
+            })?;
         let row = |a: &[f64], k: usize| Vector3::new(a[3 * k], a[3 * k + 1], a[3 * k + 2]);
-        let mut out = Vec::with_capacity(3 * n);
-        for k in 0..n {
-            let tau = self.step_at(&row(y, k), &row(pos, k), &row(vel, k), &row(acc, k), None)?;
+        let or_zero = |a: Option<&[f64]>, k| a.map_or_else(Vector3::zeros, |a| row(a, k));
+        for k in 0..len / 3 {
+            let (v, a) = (or_zero(vel, k), or_zero(acc, k));
+            let tau = self.step_at(&row(y, k), &row(pos, k), &v, &a, None)?;
             out.extend_from_slice(tau.as_slice());
         }
         Ok(out)

@@ -122,7 +122,7 @@ impl Default for ControllerOptions {
     fn default() -> Self {
         Self {
             dt: Self::DEFAULT_DT,
-            observer: ObserverKind::Implicit,
+            observer: ObserverKind::DEFAULT,
             rejection: true,
         }
     }

@@ -16,9 +16,9 @@ use nalgebra::Vector3;
 
 use super::butterworth::Biquad;
 use super::gains::Gains;
+use super::observer::Interval;
 use crate::error::Result;
 use crate::model::Robot;
-use super::observer::Interval;
 
 /// Number of lanes: the three axes and one padding lane that stays at zero.
 pub(super) const LANES: usize = 4;

@@ -21,6 +21,9 @@ pub enum ObserverKind {
 }
 
 impl ObserverKind {
+    /// The default form: implicit (chattering-free).
+    pub const DEFAULT: Self = Self::Implicit;
+
     /// The option's name: `"explicit"` or `"implicit"`.
     pub fn name(self) -> &'static str {
         match self {

@@ -5,12 +5,12 @@
 use nalgebra::Vector3;
 
 use super::controller::Controller;
-use super::gains::{ControllerOptions, Gains};
-use crate::error::{AdrcError, Result};
 use super::faults::FaultPolicy;
+use super::gains::{ControllerOptions, Gains};
 use super::kernel::{lanes, Lanes};
-use crate::model::Robot;
 use super::observer::ObserverKind;
+use crate::error::{AdrcError, Result};
+use crate::model::Robot;
 
 /// Version of the layout; bumped whenever it changes.
 pub const SNAPSHOT_VERSION: f64 = 3.0;

@@ -7,8 +7,8 @@
 //! multiplies the net torque by `eta G` in both power directions (a constant-efficiency model),
 //! and the rotor inertia reflects to the wheel as `eta G² J_r`. `w_m = G w_wheel`.
 
-use crate::num::smooth_sign;
 use crate::error::{finite, non_negative, positive, AdrcError, Result};
+use crate::num::smooth_sign;
 
 /// Datasheet values of a DC gear motor, from which [`Motor`] is derived (`docs/plant.md`, 2.1).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -504,9 +504,7 @@ impl Plant for WheeledPlant {
     /// Pose `q0`, world velocity `v0`, wheels rolling without slip (`phi' = (1/r) J R^T v0`) at
     /// angle 0; sensors and noise back to their initial state (same seed, same noise).
     fn reset(&mut self, q0: &Vector3<f64>, v0: &Vector3<f64>) {
-        let rates = self
-            .kin
-            .wheel_rates(&world_to_body(v0, q0[2]));
+        let rates = self.kin.wheel_rates(&world_to_body(v0, q0[2]));
         let mut x = [0.0; 14];
         x[..3].copy_from_slice(q0.as_slice());
         x[3..6].copy_from_slice(v0.as_slice());

@@ -74,6 +74,46 @@ pub struct TrialMetrics {
     pub peak_voltage: f64,
 }
 
+/// Trials `first .. first + trials` on `threads` worker threads, as given by a caller (64-bit
+/// counts): `trials` in `[1, MAX_TRIALS]`, `first + trials` representable, `threads` in
+/// `[1, MAX_THREADS]`.
+///
+/// # Errors
+/// [`AdrcError`] naming `trials`, `first` or `threads`.
+pub fn trial_range(
+    first: u64,
+    trials: u64,
+    threads: Option<u64>,
+) -> Result<(usize, usize, Option<usize>)> {
+    if trials == 0 || trials > MAX_TRIALS as u64 {
+        return Err(AdrcError::OutOfRange {
+            name: "trials",
+            expected: format!("an integer in [1, {MAX_TRIALS}] per call"),
+            value: trials as f64,
+        });
+    }
+    let first = usize::try_from(first)
+        .ok()
+        .filter(|f| f.checked_add(trials as usize).is_some())
+        .ok_or(AdrcError::OutOfRange {
+            name: "first",
+            expected: "such that first + trials fits in 64 bits".into(),
+            value: first as f64,
+        })?;
+    let threads = match threads {
+        Some(t) if t == 0 || t > MAX_THREADS as u64 => {
+            return Err(AdrcError::OutOfRange {
+                name: "threads",
+                expected: format!("an integer in [1, {MAX_THREADS}]"),
+                value: t as f64,
+            })
+        }
+        Some(t) => Some(t as usize),
+        None => None,
+    };
+    Ok((first, trials as usize, threads))
+}
+
 /// Runs one trial (the controller is reset at `mv.start`, the plant too) and reduces it.
 pub fn run_trial<C: Control, P: Plant>(
     controller: &mut C,

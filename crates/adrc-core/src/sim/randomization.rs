@@ -69,11 +69,7 @@ impl Randomization {
 
     /// Draws one trial's wheeled plant configuration from `base`: multipliers of mass, yaw
     /// inertia, contact and motor friction, R, Kt, Ke, then the sensor-noise seed, in that order.
-    pub fn draw_wheeled(
-        &self,
-        base: &WheeledPlantConfig,
-        rng: &mut Rng,
-    ) -> WheeledPlantConfig {
+    pub fn draw_wheeled(&self, base: &WheeledPlantConfig, rng: &mut Rng) -> WheeledPlantConfig {
         let mut u = |w: f64| 1.0 + rng.uniform_range(-w, w);
         let mut cfg = *base;
         let m = &mut cfg.multipliers;
