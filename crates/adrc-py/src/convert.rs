@@ -33,7 +33,14 @@ pub fn real(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<f64> {
     if !numeric || refused {
         return Err(type_error(name, "a real number", tname));
     }
-    obj.extract::<f64>().map_err(|_| {
+    obj.extract::<f64>().map_err(|e| {
+        let py = obj.py();
+        if !e.is_instance_of::<pyo3::exceptions::PyTypeError>(py)
+            && !e.is_instance_of::<pyo3::exceptions::PyOverflowError>(py)
+        {
+            // Raised by the object's own `__float__` (a BusyError from a callback): as is.
+            return e;
+        }
         if obj.is_instance_of::<PyInt>() {
             crate::errors::InvalidParameterError::new_err(format!(
                 "{name} is out of range, got {obj}"
@@ -178,7 +185,7 @@ pub fn vec_n_any<const N: usize>(obj: &Bound<'_, PyAny>, name: &'static str) -> 
                 format!("shape ({},)", arr.len()),
             ));
         }
-        if arr.is_contiguous() {
+        if arr.is_contiguous() && is_aligned(arr) {
             // SAFETY: the GIL is held, no Python code runs while the slice lives (three values
             // are copied out at once), and this crate keeps no mutable borrow of any array
             // across calls, so nothing can write the data meanwhile.
@@ -277,7 +284,8 @@ pub fn rows3_any(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &'static str) -> 
         .map_err(|e| type_error(name, expected, e.value(py).to_string()))?;
     let raw = raw.cast_into::<PyUntypedArray>()?;
     check_real_dtype(&raw, name, expected)?;
-    let arr = np.call_method1("ascontiguousarray", (raw, "float64"))?;
+    // C-contiguous and aligned (a copy when the data is not): the slice below needs both.
+    let arr = np.call_method1("require", (raw, "float64", "CA"))?;
     let arr = arr.cast_into::<PyUntypedArray>()?;
     let sh = arr.shape().to_vec();
     if sh.len() != 2 || sh[1] != 3 || sh[0] == 0 {
@@ -289,9 +297,19 @@ pub fn rows3_any(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &'static str) -> 
     }
     let arr = arr.cast_into::<numpy::PyArray2<f64>>()?;
     let ro = arr.readonly();
-    ro.as_slice()
-        .map(<[f64]>::to_vec)
-        .map_err(|e| shape(name, "contiguous data", e))
+    let data = ro
+        .as_slice()
+        .map_err(|e| shape(name, "contiguous data", e))?;
+    // A user-sized copy: allocated fallibly, a MemoryError instead of an abort.
+    let mut out = Vec::new();
+    out.try_reserve_exact(data.len()).map_err(|_| {
+        pyo3::exceptions::PyMemoryError::new_err(format!(
+            "{name}: {} bytes do not fit in memory",
+            data.len() * 8
+        ))
+    })?;
+    out.extend_from_slice(data);
+    Ok(out)
 }
 
 /// Integer or floating-point dtypes only: bool, complex, object and string arrays are refused.
@@ -338,10 +356,10 @@ pub fn out3<'a, 'py>(
     // SAFETY: reading the flags of a live array object (the GIL is held).
     let writeable =
         unsafe { (*arr.as_array_ptr()).flags & numpy::npyffi::NPY_ARRAY_WRITEABLE != 0 };
-    if !arr.is_contiguous() || !writeable {
+    if !arr.is_contiguous() || !writeable || !is_aligned(arr) {
         return Err(type_error(
             name,
-            "a contiguous, writeable array",
+            "a contiguous, aligned, writeable array",
             "a view that is not",
         ));
     }
@@ -440,4 +458,12 @@ pub fn count(o: &Bound<'_, PyAny>, name: &'static str) -> PyResult<u64> {
             u64::MAX
         ))
     })
+}
+
+/// The array's data pointer is aligned for `f64` (numpy arrays over foreign buffers need not
+/// be; a slice over unaligned data would be undefined behaviour).
+fn is_aligned(arr: &Bound<'_, PyArray1<f64>>) -> bool {
+    // SAFETY: reading the data pointer of a live array object (the GIL is held).
+    let data = unsafe { (*arr.as_array_ptr()).data };
+    (data as usize) % std::mem::align_of::<f64>() == 0
 }

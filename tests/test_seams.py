@@ -1,0 +1,130 @@
+"""Defects at the seams between calls, threads and memory (docs/reliability.md, "Seams").
+
+Each test fails on the code before the fix: a ``PanicException`` (a ``BaseException``) from a
+borrowed controller, an aborted interpreter on a failed allocation, undefined behaviour on
+unaligned foreign memory.
+"""
+
+from __future__ import annotations
+
+import copy
+import pickle
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from mecanum_adrc import Controller, PaperPlant, simulate
+from mecanum_adrc.exceptions import BusyError, InvalidTypeError, MecanumAdrcError
+
+Z = np.zeros(3)
+
+
+def _busy_controller() -> tuple[Controller, threading.Thread]:
+    """A controller inside a long ``step_batch`` in another thread (GIL released)."""
+    c = Controller()
+    y = np.zeros((3_000_000, 3))
+    th = threading.Thread(target=c.step_batch, args=(y, y))
+    th.start()
+    time.sleep(0.05)
+    return c, th
+
+
+@pytest.mark.parametrize(
+    "use",
+    [
+        pytest.param(lambda c: pickle.dumps(c), id="pickle"),
+        pytest.param(lambda c: copy.deepcopy(c), id="deepcopy"),
+        pytest.param(lambda c: copy.copy(c), id="copy"),
+        pytest.param(lambda c: c.step(Z, Z), id="step"),
+        pytest.param(
+            lambda c: simulate(c, PaperPlant(), np.zeros((5, 3)), np.zeros((5, 3))), id="simulate"
+        ),
+    ],
+)
+def test_a_controller_in_use_gives_a_runtime_error_not_a_panic(use) -> None:
+    c, th = _busy_controller()
+    try:
+        if not th.is_alive():
+            pytest.skip("the batch finished before the probe (machine too fast)")
+        with pytest.raises(RuntimeError) as info:
+            use(c)
+        assert isinstance(info.value, (BusyError, RuntimeError))
+    finally:
+        th.join()
+    # afterwards it works again
+    pickle.loads(pickle.dumps(c)).step(Z, Z)
+
+
+def test_a_callback_that_pickles_the_controller_mid_call() -> None:
+    c = Controller()
+
+    class Sneaky:
+        def __float__(self) -> float:
+            pickle.dumps(c)
+            return 0.0
+
+    with pytest.raises(BusyError):
+        c.step([Sneaky(), 0.0, 0.0], Z)
+    assert np.all(np.isfinite(c.step(Z, Z)))
+
+
+def _unaligned(shape: tuple[int, ...]) -> np.ndarray:
+    n = int(np.prod(shape))
+    buf = bytearray(8 * n + 1)
+    return np.ndarray(shape, np.float64, buf, 1)
+
+
+def test_unaligned_out_is_refused_without_stepping() -> None:
+    c = Controller()
+    out = _unaligned((3,))
+    assert out.ctypes.data % 8 != 0
+    before = c.snapshot()
+    with pytest.raises(InvalidTypeError, match="out"):
+        c.step_into(out, Z, [0.1, 0.0, 0.0])
+    np.testing.assert_array_equal(c.snapshot(), before)
+
+
+def test_unaligned_inputs_give_the_aligned_result() -> None:
+    rng = np.random.default_rng(3)
+    y = rng.normal(scale=1e-3, size=(50, 3))
+    p = rng.normal(scale=1e-2, size=(50, 3))
+    uy, up = _unaligned(y.shape), _unaligned(p.shape)
+    uy[...] = y
+    up[...] = p
+    a, b = Controller(), Controller()
+    np.testing.assert_array_equal(a.step_batch(uy, up), b.step_batch(y, p))
+    one = _unaligned((3,))
+    one[...] = p[0]
+    np.testing.assert_array_equal(Controller().step(one, one), Controller().step(p[0], p[0]))
+
+
+def test_failed_allocation_is_a_memory_error_not_an_abort() -> None:
+    """Under a 4 GiB address-space limit a 60e6-row batch cannot be copied: MemoryError."""
+    code = textwrap.dedent(
+        """
+        import resource, sys
+        import numpy as np
+        from mecanum_adrc import Controller
+        resource.setrlimit(resource.RLIMIT_AS, (4 << 30, 4 << 30))
+        z = np.broadcast_to(np.zeros(3), (60_000_000, 3))
+        try:
+            Controller().step_batch(z, z)
+        except MemoryError as e:
+            print("MemoryError", type(e).__name__)
+            sys.exit(0)
+        sys.exit(3)
+        """
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, (r.returncode, r.stdout, r.stderr[-2000:])
+    assert "MemoryError" in r.stdout
+
+
+def test_busy_error_is_in_the_hierarchy() -> None:
+    assert issubclass(BusyError, MecanumAdrcError)
+    assert issubclass(BusyError, RuntimeError)
