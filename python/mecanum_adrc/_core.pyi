@@ -39,6 +39,28 @@ _PerAxis = float | Sequence[float] | NDArray[np.floating]
 _F = NDArray[np.float64]
 
 @final
+
+DEFAULT_DT: float
+"""Default control period (s): 1 ms."""
+DEFAULT_OBSERVER: str
+"""Default observer form: ``'implicit'``."""
+DEFAULT_SUBSTEPS: int
+"""Default sub-steps per period of the paper plant."""
+DEFAULT_INTEGRATOR: str
+"""Default integrator of the paper plant: ``'rk4'``."""
+DEFAULT_WHEELED_SUBSTEPS: int
+"""Default RK4 sub-steps per period of the wheeled plant."""
+DEFAULT_BATTERY_VOLTAGE: float
+"""Default battery voltage of the wheeled plant (V)."""
+DT_RANGE: tuple[float, float]
+"""Accepted control periods (s), for every period everywhere."""
+MAX_SIGNAL: float
+"""Largest accepted pose, velocity or acceleration magnitude (m, rad, s)."""
+MAX_GAIN: float
+"""Largest accepted gain or force magnitude (N, N m)."""
+MAX_SUBSTEPS: int
+"""Largest number of integration sub-steps per control period."""
+
 class Robot:
     """Physical parameters of a four-wheel Mecanum robot; defaults are the paper's robot.
 
@@ -239,11 +261,11 @@ class Controller:
         cls,
         robot: Robot | None = None,
         gains: Gains | None = None,
-        dt: float | None = None,
+        dt: float | None = 0.001,
         *,
-        observer: str | None = None,
-        rejection: bool | None = None,
-        strict: bool | None = None,
+        observer: str | None = 'implicit',
+        rejection: bool | None = True,
+        strict: bool | None = False,
         dt_min: float | None = None,
         dt_max: float | None = None,
         innovation_gate: float | None = None,
@@ -264,8 +286,8 @@ class Controller:
         self,
         y: _Vec | None,
         pos_ref: _Vec,
-        vel_ref: _Vec | None = None,
-        acc_ref: _Vec | None = None,
+        vel_ref: _Vec | None = (0.0, 0.0, 0.0),
+        acc_ref: _Vec | None = (0.0, 0.0, 0.0),
         *,
         t: float | None = None,
     ) -> _F:
@@ -283,8 +305,8 @@ class Controller:
         out: NDArray[np.float64],
         y: _Vec | None,
         pos_ref: _Vec,
-        vel_ref: _Vec | None = None,
-        acc_ref: _Vec | None = None,
+        vel_ref: _Vec | None = (0.0, 0.0, 0.0),
+        acc_ref: _Vec | None = (0.0, 0.0, 0.0),
         *,
         t: float | None = None,
     ) -> None:
@@ -300,7 +322,7 @@ class Controller:
         """One :meth:`step` per row of (N, 3) arrays (measurements and reference, e.g. a logged
         run), in Rust with the GIL released; returns tau, shape (N, 3) (N, N, N m)."""
     def reset(
-        self, y0: _Vec | None = None, v0: _Vec | None = None, *, full: bool | None = None
+        self, y0: _Vec | None = (0.0, 0.0, 0.0), v0: _Vec | None = None, *, full: bool | None = False
     ) -> None:
         """Bumpless reset: the position estimate jumps to y0 (m, m, rad; default 0), the velocity
         estimate to v0 if given (m/s, m/s, rad/s), while the disturbance estimate, the filter
@@ -404,7 +426,7 @@ class Disturbance:
     @property
     def kind(self) -> str:
         """ "none", "constant", "step", "sine" or "samples"."""
-    def at(self, t: float, k: int | None = None) -> _F:
+    def at(self, t: float, k: int | None = 0) -> _F:
         """delta (N, N, N m) at time t (s) in control period k."""
 
 @final
@@ -439,7 +461,7 @@ class PaperPlant:
         integrator: str = "rk4",
         substeps: int = 10,
     ) -> PaperPlant: ...
-    def reset(self, q0: _Vec | None = None, v0: _Vec | None = None) -> None:
+    def reset(self, q0: _Vec | None = (0.0, 0.0, 0.0), v0: _Vec | None = (0.0, 0.0, 0.0)) -> None:
         """Pose q0 (m, m, rad) and velocity v0 (m/s, m/s, rad/s), time back to 0."""
     def advance(self, tau: _Vec) -> None:
         """Advance one period dt with tau (N, N, N m) held."""
@@ -841,12 +863,12 @@ class WheeledPlant:
         contact: Contact | None = None,
         sensors: Sensors | None = None,
         multipliers: Multipliers | None = None,
-        battery_voltage: float | None = None,
+        battery_voltage: float | None = 12.0,
         friction_compensation: bool = True,
-        substeps: int | None = None,
-        seed: int | None = None,
+        substeps: int | None = 10,
+        seed: int | None = 0,
     ) -> WheeledPlant: ...
-    def reset(self, q0: _Vec | None = None, v0: _Vec | None = None) -> None:
+    def reset(self, q0: _Vec | None = (0.0, 0.0, 0.0), v0: _Vec | None = (0.0, 0.0, 0.0)) -> None:
         """Pose q0 (m, m, rad), world velocity v0 (m/s, m/s, rad/s) with the wheels rolling
         without slip; time, encoders, odometry, delay line and noise back to their start."""
     def advance(self, tau: _Vec) -> _F:

@@ -27,6 +27,30 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     )?;
     m.add("STATUS_DT_CLAMPED", adrc_core::status::DT_CLAMPED)?;
     m.add("STATUS_RECOVERING", adrc_core::status::RECOVERING)?;
+    // Defaults and bounds of the core, read by the Python layer (config) and shown in the
+    // signatures; tests/test_defaults.py checks that the signatures agree with these.
+    m.add("DEFAULT_DT", adrc_core::ControllerOptions::DEFAULT_DT)?;
+    m.add("DEFAULT_OBSERVER", adrc_core::ObserverKind::DEFAULT.name())?;
+    m.add(
+        "DEFAULT_SUBSTEPS",
+        adrc_core::PaperPlantConfig::DEFAULT_SUBSTEPS,
+    )?;
+    m.add(
+        "DEFAULT_INTEGRATOR",
+        adrc_core::PaperPlantConfig::DEFAULT_INTEGRATOR.name(),
+    )?;
+    m.add(
+        "DEFAULT_WHEELED_SUBSTEPS",
+        adrc_core::WheeledPlantConfig::DEFAULT_SUBSTEPS,
+    )?;
+    m.add(
+        "DEFAULT_BATTERY_VOLTAGE",
+        adrc_core::WheeledPlantConfig::DEFAULT_BATTERY_VOLTAGE,
+    )?;
+    m.add("DT_RANGE", adrc_core::error::DT_RANGE)?;
+    m.add("MAX_SIGNAL", adrc_core::error::MAX_SIGNAL)?;
+    m.add("MAX_GAIN", adrc_core::error::MAX_GAIN)?;
+    m.add("MAX_SUBSTEPS", adrc_core::plant::MAX_SUBSTEPS)?;
     m.add_class::<types::PyRobot>()?;
     m.add_class::<types::PyGains>()?;
     m.add_class::<types::PyKinematics>()?;
