@@ -128,3 +128,40 @@ def test_failed_allocation_is_a_memory_error_not_an_abort() -> None:
 def test_busy_error_is_in_the_hierarchy() -> None:
     assert issubclass(BusyError, MecanumAdrcError)
     assert issubclass(BusyError, RuntimeError)
+
+
+def test_a_diverging_state_is_held_and_flagged_never_returned() -> None:
+    """Gains far outside the discrete stability region at dt = 1 ms: the state overflows; every
+    output stays finite (the last finite one is held), DIVERGED is set and sticky, and a reset
+    starts afresh."""
+    from mecanum_adrc import Gains, Status
+
+    c = Controller(gains=Gains.from_bandwidth(wn=1500.0))
+    c.reset([0.0, 0.0, 0.0])
+    target = [0.1, -0.1, 0.05]
+    flagged = None
+    for k in range(3000):
+        tau = c.step(Z, target)
+        assert np.all(np.isfinite(tau)), k
+        if c.status & Status.DIVERGED and flagged is None:
+            flagged = k
+    assert flagged is not None, "the run was expected to overflow at these gains"
+    assert c.status & Status.DIVERGED
+    held = c.step(Z, target)
+    np.testing.assert_array_equal(held, c.last_force)
+    c.reset([0.0, 0.0, 0.0])
+    assert c.status == 0
+    np.testing.assert_array_equal(Controller.from_state(c.snapshot()).snapshot(), c.snapshot())
+    assert np.all(np.isfinite(c.step(Z, target)))
+
+
+def test_every_state_a_running_controller_reaches_round_trips() -> None:
+    """High gains and a far reference drive the last force beyond 1e12 N: it still pickles."""
+    from mecanum_adrc import Gains
+
+    c = Controller(gains=Gains(k1=1e4))
+    c.step([0.0, 0.0, 0.0], [1e9, 0.0, 0.0])
+    assert np.abs(c.last_force).max() > 1e12
+    d = pickle.loads(pickle.dumps(c))
+    np.testing.assert_array_equal(d.snapshot(), c.snapshot())
+    np.testing.assert_array_equal(d.step(Z, Z), c.step(Z, Z))

@@ -33,6 +33,7 @@ STATUS_MEASUREMENT_INVALID: int
 STATUS_INNOVATION_GATED: int
 STATUS_DT_CLAMPED: int
 STATUS_RECOVERING: int
+STATUS_DIVERGED: int
 
 _Vec = Sequence[float] | NDArray[np.floating]
 _PerAxis = float | Sequence[float] | NDArray[np.floating]

@@ -21,6 +21,8 @@ class Status(enum.IntFlag):
       innovation gate; held like an invalid one.
     - ``DT_CLAMPED``: the sample interval was outside [dt_min, dt_max] and was clamped.
     - ``RECOVERING``: the step follows at least one held step.
+    - ``DIVERGED``: the state became non-finite; the last finite output is held until a reset
+      (``reset(y0)`` then starts afresh at ``y0``). Sticky.
     """
 
     OK = 0
@@ -28,3 +30,4 @@ class Status(enum.IntFlag):
     INNOVATION_GATED = _core.STATUS_INNOVATION_GATED
     DT_CLAMPED = _core.STATUS_DT_CLAMPED
     RECOVERING = _core.STATUS_RECOVERING
+    DIVERGED = _core.STATUS_DIVERGED

@@ -27,6 +27,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     )?;
     m.add("STATUS_DT_CLAMPED", adrc_core::status::DT_CLAMPED)?;
     m.add("STATUS_RECOVERING", adrc_core::status::RECOVERING)?;
+    m.add("STATUS_DIVERGED", adrc_core::status::DIVERGED)?;
     // Defaults and bounds of the core, read by the Python layer (config) and shown in the
     // signatures; tests/test_defaults.py checks that the signatures agree with these.
     m.add("DEFAULT_DT", adrc_core::ControllerOptions::DEFAULT_DT)?;

@@ -82,6 +82,11 @@ impl Controller {
     /// when given), while the disturbance estimate, the filter and the last force are kept, so
     /// the output does not jump. Starts a new time base for timestamps.
     pub fn rebase(&mut self, y0: &Vector3<f64>, v0: Option<&Vector3<f64>>) {
+        if self.status & status::DIVERGED != 0 {
+            // Nothing of a diverged state is worth keeping: start afresh at y0.
+            self.reset(y0, v0.unwrap_or(&Vector3::zeros()));
+            return;
+        }
         self.state.x1 = lanes(y0);
         if let Some(v) = v0 {
             self.state.x2 = lanes(v);
@@ -201,7 +206,7 @@ impl Controller {
             } else {
                 status::MEASUREMENT_INVALID
             };
-            self.status = flag;
+            self.status = flag | (self.status & status::DIVERGED);
             return Ok(self.last_force());
         }
         let dt = raw_dt.clamp(self.policy.dt_min, self.policy.dt_max);
@@ -211,7 +216,7 @@ impl Controller {
         }
         self.pending = 0.0;
         self.held = 0;
-        self.status = clamped | recovering;
+        self.status = clamped | recovering | (self.status & status::DIVERGED);
         if dt == self.options.dt {
             return Ok(self.step(y, pos_ref, vel_ref, acc_ref));
         }
@@ -234,6 +239,10 @@ impl Controller {
         v: &Vector3<f64>,
         a: &Vector3<f64>,
     ) {
+        if self.status & status::DIVERGED != 0 {
+            return; // holds the last finite output until a reset
+        }
+        let held = self.state.tau;
         let implicit = self.options.observer == ObserverKind::Implicit;
         let c = other.unwrap_or(&self.coeffs);
         kernel::step(
@@ -243,6 +252,11 @@ impl Controller {
             &mut self.state,
             &Inputs { y, p, v, a },
         );
+        let t = &self.state.tau;
+        if !(t[0].is_finite() && t[1].is_finite() && t[2].is_finite()) {
+            self.state.tau = held;
+            self.status |= status::DIVERGED;
+        }
     }
 
     /// After the kernel: shaping, and the prediction recomputed when the output was changed

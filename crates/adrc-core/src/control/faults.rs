@@ -16,6 +16,10 @@ pub mod status {
     pub const DT_CLAMPED: u32 = 4;
     /// This step followed at least one held step: the estimate is recovering.
     pub const RECOVERING: u32 = 8;
+    /// The state became non-finite (gains outside the discrete stability region, a state far
+    /// beyond what the inputs allow): the last finite output is held on every later step until
+    /// a reset (`reset`, or `rebase`, which then resets fully at the given pose). Sticky.
+    pub const DIVERGED: u32 = 16;
 }
 
 /// The fault policy of a controller.

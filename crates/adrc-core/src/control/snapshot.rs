@@ -189,8 +189,10 @@ impl Controller {
                 &shaped,
                 &shaped_rate,
             ])
-            // Finite and within the magnitudes a running controller can reach (1e12).
-            .all(|v| v.iter().all(|x| x.abs() <= crate::error::MAX_GAIN))
+            // Every finite state round-trips: a running controller reaches only finite ones
+            // (a non-finite output is held and flagged DIVERGED, see `faults::status`), and a
+            // restored state that later overflows is caught the same way.
+            .all(|v| v.iter().all(|x| x.is_finite()))
             && !t_last.is_infinite()
             && pending.is_finite()
             && pending >= 0.0;
@@ -200,8 +202,7 @@ impl Controller {
         if !state_ok || !counts_ok || status > f64::from(u32::MAX) || held > f64::from(u32::MAX) {
             return Err(AdrcError::OutOfRange {
                 name: "state",
-                expected: "state values within 1e12 in magnitude and non-negative whole counters"
-                    .into(),
+                expected: "finite state values and non-negative whole counters".into(),
                 value: f64::NAN,
             });
         }
