@@ -165,3 +165,17 @@ def test_every_state_a_running_controller_reaches_round_trips() -> None:
     d = pickle.loads(pickle.dumps(c))
     np.testing.assert_array_equal(d.snapshot(), c.snapshot())
     np.testing.assert_array_equal(d.step(Z, Z), c.step(Z, Z))
+
+
+def test_reset_and_applied_force_have_the_bounds_of_step() -> None:
+    from mecanum_adrc import InvalidParameterError
+
+    c = Controller()
+    with pytest.raises(InvalidParameterError, match="v0"):
+        c.reset([0.0, 0.0, 0.0], [1e308] * 3)
+    with pytest.raises(InvalidParameterError, match="y0"):
+        c.reset([2e9, 0.0, 0.0])
+    with pytest.raises(InvalidParameterError, match="tau"):
+        c.set_applied_force([1e308] * 3)
+    assert np.all(np.isfinite(c.step(Z, Z)))
+    pickle.loads(pickle.dumps(c))
