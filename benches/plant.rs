@@ -36,21 +36,13 @@ fn bench(c: &mut Criterion) {
             ..Default::default()
         };
         let mut p = PaperPlant::new(&robot, cfg, common::DT).unwrap();
-        let mut k = 0usize;
         c.bench_function(name, |b| {
-            b.iter(|| {
-                k += 1;
-                black_box(p.advance(black_box(k), black_box(&Vector3::new(0.1, 0.2, 0.0))))
-            })
+            b.iter(|| black_box(p.advance(black_box(&Vector3::new(0.1, 0.2, 0.0)))))
         });
     }
     let mut w = WheeledPlant::new(&robot, WheeledPlantConfig::default(), common::DT).unwrap();
-    let mut k = 0usize;
     c.bench_function("wheeled_rk4_10", |b| {
-        b.iter(|| {
-            k += 1;
-            black_box(w.advance(black_box(k), black_box(&Vector3::new(0.5, 0.5, 0.0))))
-        })
+        b.iter(|| black_box(w.advance(black_box(&Vector3::new(0.5, 0.5, 0.0)))))
     });
 }
 

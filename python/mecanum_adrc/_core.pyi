@@ -39,8 +39,6 @@ _Vec = Sequence[float] | NDArray[np.floating]
 _PerAxis = float | Sequence[float] | NDArray[np.floating]
 _F = NDArray[np.float64]
 
-@final
-
 DEFAULT_DT: float
 """Default control period (s): 1 ms."""
 DEFAULT_OBSERVER: str
@@ -62,6 +60,7 @@ MAX_GAIN: float
 MAX_SUBSTEPS: int
 """Largest number of integration sub-steps per control period."""
 
+@final
 class Robot:
     """Physical parameters of a four-wheel Mecanum robot; defaults are the paper's robot.
 
@@ -190,10 +189,10 @@ class Kinematics:
         """Wheel rates (rad/s) of a body twist (m/s, m/s, rad/s)."""
     def body_twist(self, wheel_rates: _Vec) -> _F:
         """Body twist (m/s, m/s, rad/s) of four wheel rates (rad/s), least squares."""
-    def wheel_torques(self, tau: _Vec, theta: float | None = None) -> _F:
+    def wheel_torques(self, tau: _Vec, theta: float | None = 0.0) -> _F:
         """Minimum-norm wheel torques (N m) for a world-frame generalized force (N, N, N m) at
         heading theta (rad)."""
-    def generalized_force(self, wheel_torques: _Vec, theta: float | None = None) -> _F:
+    def generalized_force(self, wheel_torques: _Vec, theta: float | None = 0.0) -> _F:
         """World-frame generalized force (N, N, N m) of 4 wheel torques (N m), by virtual work."""
     @staticmethod
     def world_to_body(v: _Vec, theta: float) -> _F:

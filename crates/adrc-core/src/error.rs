@@ -124,6 +124,28 @@ pub fn force3(name: &'static str, v: &[f64; 3]) -> Result<nalgebra::Vector3<f64>
     Ok((*v).into())
 }
 
+/// Four wheel rates (rad/s): finite and within [`MAX_SIGNAL`] each.
+///
+/// # Errors
+/// [`AdrcError::NonFinite`] or [`AdrcError::OutOfRange`] naming the argument.
+pub fn signal4(name: &'static str, v: &[f64; 4]) -> Result<nalgebra::Vector4<f64>> {
+    for &x in v {
+        within(name, x, -MAX_SIGNAL, MAX_SIGNAL, "(rad/s)")?;
+    }
+    Ok((*v).into())
+}
+
+/// Four wheel torques (N m): finite and within [`MAX_GAIN`] each.
+///
+/// # Errors
+/// [`AdrcError::NonFinite`] or [`AdrcError::OutOfRange`] naming the argument.
+pub fn force4(name: &'static str, v: &[f64; 4]) -> Result<nalgebra::Vector4<f64>> {
+    for &x in v {
+        within(name, x, -MAX_GAIN, MAX_GAIN, "(N m)")?;
+    }
+    Ok((*v).into())
+}
+
 /// Applies `check` to each component of a 3-vector.
 pub fn each3(
     name: &'static str,

@@ -567,7 +567,7 @@ fn pose_noise_statistics() {
     }
     // Same seed after reset: the same noise.
     p.reset(&Vector3::new(0.5, -0.3, 0.2), &Vector3::zeros());
-    for (_, y) in first.iter().enumerate() {
+    for y in &first {
         assert_eq!(p.measure(), *y);
         p.advance_voltages(&[0.0; 4]);
     }

@@ -1,7 +1,6 @@
 //! Conversions between Python values and the core's fixed-size vectors and flat arrays.
 //! Every conversion validates shape, type and finiteness and names the argument in its error.
 
-use nalgebra::Vector3;
 use numpy::{PyArray1, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyFloat, PyInt, PyList, PyString, PyTuple};
@@ -68,36 +67,6 @@ pub fn bool_arg(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<bool> {
     obj.cast::<pyo3::types::PyBool>()
         .map(|b| b.is_true())
         .map_err(|_| type_error(name, "True or False", type_name(obj)))
-}
-
-/// An instance of a class of this module, copied out (`None` or absent gives `None`).
-pub fn class_arg<T>(
-    obj: Option<&Bound<'_, PyAny>>,
-    name: &'static str,
-    expected: &str,
-) -> PyResult<Option<T>>
-where
-    T: pyo3::PyClass + Clone,
-{
-    match obj {
-        Some(o) if !o.is_none() => o
-            .cast::<T>()
-            .map(|b| Some(b.borrow().clone()))
-            .map_err(|_| type_error(name, expected, type_name(o))),
-        _ => Ok(None),
-    }
-}
-
-/// A finite float; `None` gives `default`.
-pub fn scalar_or(
-    obj: Option<&Bound<'_, PyAny>>,
-    name: &'static str,
-    default: f64,
-) -> PyResult<f64> {
-    match obj {
-        Some(o) if !o.is_none() => scalar(o, name),
-        _ => Ok(default),
-    }
 }
 
 /// `N` finite floats from a 1-D numpy array or a sequence of numbers.
@@ -221,19 +190,6 @@ pub fn vec_n_any<const N: usize>(obj: &Bound<'_, PyAny>, name: &'static str) -> 
         *o = real(&obj.get_item(i)?, name)?;
     }
     Ok(out)
-}
-
-/// A 3-vector; `None` gives `default`.
-pub fn vec3_or(
-    obj: Option<&Bound<'_, PyAny>>,
-    name: &'static str,
-    default: [f64; 3],
-) -> PyResult<Vector3<f64>> {
-    match obj {
-        None => Ok(Vector3::from(default)),
-        Some(o) if o.is_none() => Ok(Vector3::from(default)),
-        Some(o) => Ok(Vector3::from(vec_n::<3>(o, name)?)),
-    }
 }
 
 /// A 3-vector from a number (repeated on every axis) or a sequence of 3.
@@ -375,39 +331,6 @@ pub fn array<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyArray1<f64>> {
 pub fn array_n3(py: Python<'_>, v: Vec<f64>) -> PyResult<Bound<'_, PyAny>> {
     let n = v.len() / 3;
     Ok(PyArray1::from_vec(py, v).reshape([n, 3])?.into_any())
-}
-
-/// An argument with a non-`None` default: absent, or given (an explicit `None` is kept, so that
-/// it can be rejected as a wrong type instead of silently meaning the default).
-pub enum Given<'py> {
-    Absent,
-    Obj(Bound<'py, PyAny>),
-}
-
-impl<'a, 'py> FromPyObject<'a, 'py> for Given<'py> {
-    type Error = PyErr;
-
-    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        Ok(Self::Obj(obj.to_owned()))
-    }
-}
-
-impl<'py> Given<'py> {
-    /// A finite float; absent gives `default`, `None` is a type error.
-    pub fn scalar(&self, name: &'static str, default: f64) -> PyResult<f64> {
-        match self {
-            Self::Absent => Ok(default),
-            Self::Obj(o) => scalar(o, name),
-        }
-    }
-
-    /// A `str`; absent gives `default`, `None` is a type error.
-    pub fn string(&self, name: &'static str, expected: &str, default: &str) -> PyResult<String> {
-        match self {
-            Self::Absent => Ok(default.to_owned()),
-            Self::Obj(o) => str_arg(o, name, expected),
-        }
-    }
 }
 
 /// A Python `int` or numpy integer scalar (not a bool) as a Python `int`, else `None`.

@@ -1,11 +1,11 @@
 //! `Butterworth`: the disturbance filter of eq. 15 on its own, for analysis and tests.
 
 use adrc_core::Butterworth3;
-use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::{array, per_axis, scalar, vec_n};
+use crate::args::{n, PerAxis, Real, Vec3};
+use crate::convert::array;
 use crate::errors::core;
 
 /// Three second-order Butterworth low-pass filters (pre-warped Tustin), one per axis.
@@ -18,22 +18,15 @@ pub struct PyButterworth {
 #[pymethods]
 impl PyButterworth {
     #[new]
-    fn new(cutoff: &Bound<'_, PyAny>, dt: &Bound<'_, PyAny>) -> PyResult<Self> {
+    fn new(cutoff: PerAxis<n::cutoff>, dt: Real<n::dt>) -> PyResult<Self> {
         Ok(Self {
-            inner: core(Butterworth3::new(
-                per_axis(cutoff, "cutoff")?,
-                scalar(dt, "dt")?,
-            ))?,
+            inner: core(Butterworth3::new(cutoff.0, dt.0))?,
         })
     }
 
     /// One sample: output for input `u` (3 values), state advanced.
-    fn step<'py>(
-        &mut self,
-        py: Python<'py>,
-        u: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let u = Vector3::from(vec_n::<3>(u, "u")?);
+    fn step<'py>(&mut self, py: Python<'py>, u: Vec3<n::u>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let u = core(adrc_core::error::force3("u", &u.0))?;
         Ok(array(py, self.inner.step(&u).as_slice()))
     }
 

@@ -1,11 +1,14 @@
 //! `Robot`, `Gains` and `Kinematics`: validated parameter objects and the kinematic maps.
 
 use adrc_core::{Gains, Kinematics, Robot};
-use nalgebra::{Vector3, Vector4};
+use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
-use crate::convert::{array, class_arg, per_axis, scalar, scalar_or, vec3_or, vec_n};
+use adrc_core::error::{force3, force4, signal3, signal4, MAX_SIGNAL};
+
+use crate::args::{n, Obj, PerAxis, Real, Vec3, Vec4};
+use crate::convert::array;
 use crate::errors::core;
 use crate::pickle::reduce_kw;
 
@@ -23,27 +26,26 @@ impl PyRobot {
         wheel_inertia=None, friction=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        mass: Option<&Bound<'_, PyAny>>,
-        wheel_radius: Option<&Bound<'_, PyAny>>,
-        d1: Option<&Bound<'_, PyAny>>,
-        d2: Option<&Bound<'_, PyAny>>,
-        platform_inertia: Option<&Bound<'_, PyAny>>,
-        wheel_inertia: Option<&Bound<'_, PyAny>>,
-        friction: Option<&Bound<'_, PyAny>>,
+        mass: Option<Real<n::mass>>,
+        wheel_radius: Option<Real<n::wheel_radius>>,
+        d1: Option<Real<n::d1>>,
+        d2: Option<Real<n::d2>>,
+        platform_inertia: Option<Real<n::platform_inertia>>,
+        wheel_inertia: Option<Real<n::wheel_inertia>>,
+        friction: Option<Vec3<n::friction>>,
     ) -> PyResult<Self> {
-        let friction = vec3_or(friction, "friction", Robot::DEFAULT_FRICTION)?;
+        let or = |x: Option<f64>, d: f64| x.unwrap_or(d);
         let inner = core(Robot::new(
-            scalar_or(mass, "mass", Robot::PAPER_MASS)?,
-            scalar_or(wheel_radius, "wheel_radius", Robot::PAPER_WHEEL_RADIUS)?,
-            scalar_or(d1, "d1", Robot::PAPER_D1)?,
-            scalar_or(d2, "d2", Robot::PAPER_D2)?,
-            scalar_or(
-                platform_inertia,
-                "platform_inertia",
+            or(mass.map(|x| x.0), Robot::PAPER_MASS),
+            or(wheel_radius.map(|x| x.0), Robot::PAPER_WHEEL_RADIUS),
+            or(d1.map(|x| x.0), Robot::PAPER_D1),
+            or(d2.map(|x| x.0), Robot::PAPER_D2),
+            or(
+                platform_inertia.map(|x| x.0),
                 Robot::DEFAULT_PLATFORM_INERTIA,
-            )?,
-            scalar_or(wheel_inertia, "wheel_inertia", Robot::DEFAULT_WHEEL_INERTIA)?,
-            friction.into(),
+            ),
+            or(wheel_inertia.map(|x| x.0), Robot::DEFAULT_WHEEL_INERTIA),
+            friction.map_or(Robot::DEFAULT_FRICTION, |f| f.0),
         ))?;
         Ok(Self { inner })
     }
@@ -122,15 +124,9 @@ pub struct PyGains {
     pub inner: Gains,
 }
 
-fn gain_or(
-    obj: Option<&Bound<'_, PyAny>>,
-    name: &'static str,
-    default: Vector3<f64>,
-) -> PyResult<[f64; 3]> {
-    match obj {
-        Some(o) if !o.is_none() => per_axis(o, name),
-        _ => Ok(default.into()),
-    }
+/// A per-axis gain, or the default's.
+fn gain_or<N>(given: Option<PerAxis<N>>, default: Vector3<f64>) -> [f64; 3] {
+    given.map_or(default.into(), |g| g.0)
 }
 
 #[pymethods]
@@ -138,21 +134,21 @@ impl PyGains {
     #[new]
     #[pyo3(signature = (*, c1=None, c2=None, c3=None, cutoff=None, k1=None, k2=None))]
     fn new(
-        c1: Option<&Bound<'_, PyAny>>,
-        c2: Option<&Bound<'_, PyAny>>,
-        c3: Option<&Bound<'_, PyAny>>,
-        cutoff: Option<&Bound<'_, PyAny>>,
-        k1: Option<&Bound<'_, PyAny>>,
-        k2: Option<&Bound<'_, PyAny>>,
+        c1: Option<PerAxis<n::c1>>,
+        c2: Option<PerAxis<n::c2>>,
+        c3: Option<PerAxis<n::c3>>,
+        cutoff: Option<PerAxis<n::cutoff>>,
+        k1: Option<PerAxis<n::k1>>,
+        k2: Option<PerAxis<n::k2>>,
     ) -> PyResult<Self> {
         let d = Gains::paper();
         let inner = core(Gains::new(
-            gain_or(c1, "c1", d.observer.c1)?,
-            gain_or(c2, "c2", d.observer.c2)?,
-            gain_or(c3, "c3", d.observer.c3)?,
-            gain_or(cutoff, "cutoff", d.cutoff)?,
-            gain_or(k1, "k1", d.k1)?,
-            gain_or(k2, "k2", d.k2)?,
+            gain_or(c1, d.observer.c1),
+            gain_or(c2, d.observer.c2),
+            gain_or(c3, d.observer.c3),
+            gain_or(cutoff, d.cutoff),
+            gain_or(k1, d.k1),
+            gain_or(k2, d.k2),
         ))?;
         Ok(Self { inner })
     }
@@ -161,22 +157,22 @@ impl PyGains {
     #[staticmethod]
     #[pyo3(signature = (wn=None, zeta=None, *, c1=None, c2=None, c3=None, cutoff=None))]
     fn from_bandwidth(
-        wn: Option<&Bound<'_, PyAny>>,
-        zeta: Option<&Bound<'_, PyAny>>,
-        c1: Option<&Bound<'_, PyAny>>,
-        c2: Option<&Bound<'_, PyAny>>,
-        c3: Option<&Bound<'_, PyAny>>,
-        cutoff: Option<&Bound<'_, PyAny>>,
+        wn: Option<PerAxis<n::wn>>,
+        zeta: Option<PerAxis<n::zeta>>,
+        c1: Option<PerAxis<n::c1>>,
+        c2: Option<PerAxis<n::c2>>,
+        c3: Option<PerAxis<n::c3>>,
+        cutoff: Option<PerAxis<n::cutoff>>,
     ) -> PyResult<Self> {
-        let wn = gain_or(wn, "wn", Vector3::repeat(Gains::DEFAULT_WN))?;
-        let zeta = gain_or(zeta, "zeta", Vector3::repeat(Gains::DEFAULT_ZETA))?;
+        let wn = gain_or(wn, Vector3::repeat(Gains::DEFAULT_WN));
+        let zeta = gain_or(zeta, Vector3::repeat(Gains::DEFAULT_ZETA));
         let k = core(Gains::from_bandwidth(wn, zeta))?;
         let d = Gains::paper();
         let inner = core(Gains::new(
-            gain_or(c1, "c1", d.observer.c1)?,
-            gain_or(c2, "c2", d.observer.c2)?,
-            gain_or(c3, "c3", d.observer.c3)?,
-            gain_or(cutoff, "cutoff", d.cutoff)?,
+            gain_or(c1, d.observer.c1),
+            gain_or(c2, d.observer.c2),
+            gain_or(c3, d.observer.c3),
+            gain_or(cutoff, d.cutoff),
             k.k1.into(),
             k.k2.into(),
         ))?;
@@ -264,12 +260,11 @@ fn mat<'py, const R: usize, const C: usize>(
 impl PyKinematics {
     #[new]
     #[pyo3(signature = (robot=None))]
-    fn new(robot: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
-        let r =
-            class_arg::<PyRobot>(robot, "robot", "a Robot")?.map_or_else(Robot::paper, |r| r.inner);
-        Ok(Self {
+    fn new(robot: Option<Obj<PyRobot, n::robot>>) -> Self {
+        let r = robot.map_or_else(Robot::paper, |r| r.0);
+        Self {
             inner: Kinematics::new(&r),
-        })
+        }
     }
 
     #[classattr]
@@ -289,80 +284,94 @@ impl PyKinematics {
         mat(py, &self.inner.pseudo_inverse())
     }
 
+    /// Wheel rates (rad/s, FL, FR, RL, RR) of a body twist (m/s, m/s, rad/s): (1/r) J v.
     fn wheel_rates<'py>(
         &self,
         py: Python<'py>,
-        body_twist: &Bound<'py, PyAny>,
+        body_twist: Vec3<n::body_twist>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let v = Vector3::from(vec_n::<3>(body_twist, "body_twist")?);
+        let v = core(signal3("body_twist", &body_twist.0))?;
         Ok(array(py, self.inner.wheel_rates(&v).as_slice()))
     }
 
+    /// Body twist (m/s, m/s, rad/s) of four wheel rates (rad/s): J* w (least squares).
     fn body_twist<'py>(
         &self,
         py: Python<'py>,
-        wheel_rates: &Bound<'py, PyAny>,
+        wheel_rates: Vec4<n::wheel_rates>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let w = Vector4::from(vec_n::<4>(wheel_rates, "wheel_rates")?);
+        let w = core(signal4("wheel_rates", &wheel_rates.0))?;
         Ok(array(py, self.inner.body_twist(&w).as_slice()))
     }
 
-    #[pyo3(signature = (tau, theta=None))]
+    /// Minimum-norm wheel torques (N m) for the world-frame force `tau` (N, N, N m) at heading
+    /// `theta` (rad).
+    #[pyo3(signature = (tau, theta=None), text_signature = "($self, tau, theta=0.0)")]
     fn wheel_torques<'py>(
         &self,
         py: Python<'py>,
-        tau: &Bound<'py, PyAny>,
-        theta: Option<&Bound<'py, PyAny>>,
+        tau: Vec3<n::tau>,
+        theta: Option<Real<n::theta>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let t = Vector3::from(vec_n::<3>(tau, "tau")?);
-        let theta = scalar_or(theta, "theta", 0.0)?;
+        let t = core(force3("tau", &tau.0))?;
+        let theta = core(heading(theta))?;
         Ok(array(
             py,
             self.inner.wheel_torques_world(&t, theta).as_slice(),
         ))
     }
 
-    #[pyo3(signature = (wheel_torques, theta=None))]
+    /// The world-frame generalized force (N, N, N m) of four wheel torques (N m) at `theta`.
+    #[pyo3(signature = (wheel_torques, theta=None), text_signature = "($self, wheel_torques, theta=0.0)")]
     fn generalized_force<'py>(
         &self,
         py: Python<'py>,
-        wheel_torques: &Bound<'py, PyAny>,
-        theta: Option<&Bound<'py, PyAny>>,
+        wheel_torques: Vec4<n::wheel_torques>,
+        theta: Option<Real<n::theta>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let w = Vector4::from(vec_n::<4>(wheel_torques, "wheel_torques")?);
-        let theta = scalar_or(theta, "theta", 0.0)?;
+        let w = core(force4("wheel_torques", &wheel_torques.0))?;
+        let theta = core(heading(theta))?;
         let f = adrc_core::body_to_world(&self.inner.body_force(&w), theta);
         Ok(array(py, f.as_slice()))
     }
 
+    /// World components of body-frame `v` at heading `theta` (rad): R(theta)^T v.
     #[staticmethod]
     fn world_to_body<'py>(
         py: Python<'py>,
-        v: &Bound<'py, PyAny>,
-        theta: &Bound<'py, PyAny>,
+        v: Vec3<n::v>,
+        theta: Real<n::theta>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let v = Vector3::from(vec_n::<3>(v, "v")?);
-        let theta = scalar(theta, "theta")?;
+        let v = core(signal3("v", &v.0))?;
+        let theta = core(heading(Some(theta)))?;
         Ok(array(py, adrc_core::world_to_body(&v, theta).as_slice()))
     }
 
+    /// World components of body-frame `v` at heading `theta` (rad): R(theta) v.
     #[staticmethod]
     fn body_to_world<'py>(
         py: Python<'py>,
-        v: &Bound<'py, PyAny>,
-        theta: &Bound<'py, PyAny>,
+        v: Vec3<n::v>,
+        theta: Real<n::theta>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let v = Vector3::from(vec_n::<3>(v, "v")?);
-        let theta = scalar(theta, "theta")?;
+        let v = core(signal3("v", &v.0))?;
+        let theta = core(heading(Some(theta)))?;
         Ok(array(py, adrc_core::body_to_world(&v, theta).as_slice()))
     }
 
+    /// The 3 x 3 world-from-body rotation R(theta) (rad).
     #[staticmethod]
     fn rotation<'py>(
         py: Python<'py>,
-        theta: &Bound<'py, PyAny>,
+        theta: Real<n::theta>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let theta = scalar(theta, "theta")?;
+        let theta = core(heading(Some(theta)))?;
         mat(py, &adrc_core::rotation(theta))
     }
+}
+
+/// A heading (rad) within `MAX_SIGNAL`; 0 when left out.
+fn heading(theta: Option<Real<n::theta>>) -> adrc_core::Result<f64> {
+    let t = theta.map_or(0.0, |t| t.0);
+    adrc_core::error::within("theta", t, -MAX_SIGNAL, MAX_SIGNAL, "rad")
 }

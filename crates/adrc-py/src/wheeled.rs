@@ -8,8 +8,8 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::args::{n, Count, Flag, Obj, Real, Vec4, Wraps};
-use crate::convert::{array, count_or, scalar, scalar_or, Given};
+use crate::args::{n, Count, Flag, Obj, Real, Text, Vec4, Wraps};
+use crate::convert::{array, count_or};
 use crate::errors::core;
 use crate::pickle::reduce_kw;
 use crate::plant::plant_class;
@@ -30,35 +30,27 @@ impl PyMotor {
         rotor_inertia=None, friction_smoothing=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        resistance: Option<&Bound<'_, PyAny>>,
-        torque_constant: Option<&Bound<'_, PyAny>>,
-        back_emf_constant: Option<&Bound<'_, PyAny>>,
-        gear_ratio: Option<&Bound<'_, PyAny>>,
-        efficiency: Option<&Bound<'_, PyAny>>,
-        coulomb_friction: Option<&Bound<'_, PyAny>>,
-        viscous_friction: Option<&Bound<'_, PyAny>>,
-        rotor_inertia: Option<&Bound<'_, PyAny>>,
-        friction_smoothing: Option<&Bound<'_, PyAny>>,
+        resistance: Option<Real<n::resistance>>,
+        torque_constant: Option<Real<n::torque_constant>>,
+        back_emf_constant: Option<Real<n::back_emf_constant>>,
+        gear_ratio: Option<Real<n::gear_ratio>>,
+        efficiency: Option<Real<n::efficiency>>,
+        coulomb_friction: Option<Real<n::coulomb_friction>>,
+        viscous_friction: Option<Real<n::viscous_friction>>,
+        rotor_inertia: Option<Real<n::rotor_inertia>>,
+        friction_smoothing: Option<Real<n::friction_smoothing>>,
     ) -> PyResult<Self> {
         let d = Motor::default();
         let inner = Motor {
-            resistance: scalar_or(resistance, "resistance", d.resistance)?,
-            torque_constant: scalar_or(torque_constant, "torque_constant", d.torque_constant)?,
-            back_emf_constant: scalar_or(
-                back_emf_constant,
-                "back_emf_constant",
-                d.back_emf_constant,
-            )?,
-            gear_ratio: scalar_or(gear_ratio, "gear_ratio", d.gear_ratio)?,
-            efficiency: scalar_or(efficiency, "efficiency", d.efficiency)?,
-            coulomb_friction: scalar_or(coulomb_friction, "coulomb_friction", d.coulomb_friction)?,
-            viscous_friction: scalar_or(viscous_friction, "viscous_friction", d.viscous_friction)?,
-            rotor_inertia: scalar_or(rotor_inertia, "rotor_inertia", d.rotor_inertia)?,
-            friction_smoothing: scalar_or(
-                friction_smoothing,
-                "friction_smoothing",
-                d.friction_smoothing,
-            )?,
+            resistance: resistance.map_or(d.resistance, |v| v.0),
+            torque_constant: torque_constant.map_or(d.torque_constant, |v| v.0),
+            back_emf_constant: back_emf_constant.map_or(d.back_emf_constant, |v| v.0),
+            gear_ratio: gear_ratio.map_or(d.gear_ratio, |v| v.0),
+            efficiency: efficiency.map_or(d.efficiency, |v| v.0),
+            coulomb_friction: coulomb_friction.map_or(d.coulomb_friction, |v| v.0),
+            viscous_friction: viscous_friction.map_or(d.viscous_friction, |v| v.0),
+            rotor_inertia: rotor_inertia.map_or(d.rotor_inertia, |v| v.0),
+            friction_smoothing: friction_smoothing.map_or(d.friction_smoothing, |v| v.0),
         };
         core(inner.validate())?;
         Ok(Self { inner })
@@ -71,35 +63,32 @@ impl PyMotor {
         viscous_fraction=None, rotor_inertia=None, friction_smoothing=None))]
     #[allow(clippy::too_many_arguments)]
     fn from_datasheet(
-        voltage: Option<&Bound<'_, PyAny>>,
-        no_load_speed: Option<&Bound<'_, PyAny>>,
-        no_load_current: Option<&Bound<'_, PyAny>>,
-        stall_current: Option<&Bound<'_, PyAny>>,
-        stall_torque: Option<&Bound<'_, PyAny>>,
-        gear_ratio: Option<&Bound<'_, PyAny>>,
-        efficiency: Option<&Bound<'_, PyAny>>,
-        viscous_fraction: Option<&Bound<'_, PyAny>>,
-        rotor_inertia: Option<&Bound<'_, PyAny>>,
-        friction_smoothing: Option<&Bound<'_, PyAny>>,
+        voltage: Option<Real<n::voltage>>,
+        no_load_speed: Option<Real<n::no_load_speed>>,
+        no_load_current: Option<Real<n::no_load_current>>,
+        stall_current: Option<Real<n::stall_current>>,
+        stall_torque: Option<Real<n::stall_torque>>,
+        gear_ratio: Option<Real<n::gear_ratio>>,
+        efficiency: Option<Real<n::efficiency>>,
+        viscous_fraction: Option<Real<n::viscous_fraction>>,
+        rotor_inertia: Option<Real<n::rotor_inertia>>,
+        friction_smoothing: Option<Real<n::friction_smoothing>>,
     ) -> PyResult<Self> {
         let d = MotorDatasheet::DEFAULT;
         let sheet = MotorDatasheet {
-            voltage: scalar_or(voltage, "voltage", d.voltage)?,
-            no_load_speed: scalar_or(no_load_speed, "no_load_speed", d.no_load_speed)?,
-            no_load_current: scalar_or(no_load_current, "no_load_current", d.no_load_current)?,
-            stall_current: scalar_or(stall_current, "stall_current", d.stall_current)?,
-            stall_torque: scalar_or(stall_torque, "stall_torque", d.stall_torque)?,
-            gear_ratio: scalar_or(gear_ratio, "gear_ratio", d.gear_ratio)?,
-            efficiency: scalar_or(efficiency, "efficiency", d.efficiency)?,
-            viscous_fraction: scalar_or(viscous_fraction, "viscous_fraction", d.viscous_fraction)?,
-            rotor_inertia: scalar_or(rotor_inertia, "rotor_inertia", d.rotor_inertia)?,
+            voltage: voltage.map_or(d.voltage, |v| v.0),
+            no_load_speed: no_load_speed.map_or(d.no_load_speed, |v| v.0),
+            no_load_current: no_load_current.map_or(d.no_load_current, |v| v.0),
+            stall_current: stall_current.map_or(d.stall_current, |v| v.0),
+            stall_torque: stall_torque.map_or(d.stall_torque, |v| v.0),
+            gear_ratio: gear_ratio.map_or(d.gear_ratio, |v| v.0),
+            efficiency: efficiency.map_or(d.efficiency, |v| v.0),
+            viscous_fraction: viscous_fraction.map_or(d.viscous_fraction, |v| v.0),
+            rotor_inertia: rotor_inertia.map_or(d.rotor_inertia, |v| v.0),
         };
         let mut inner = core(sheet.motor())?;
-        inner.friction_smoothing = scalar_or(
-            friction_smoothing,
-            "friction_smoothing",
-            Motor::DEFAULT_FRICTION_SMOOTHING,
-        )?;
+        inner.friction_smoothing =
+            friction_smoothing.map_or(Motor::DEFAULT_FRICTION_SMOOTHING, |v| v.0);
         core(inner.validate())?;
         Ok(Self { inner })
     }
@@ -146,22 +135,20 @@ impl PyMotor {
     }
 
     /// Steady no-load wheel rate (rad/s) at `voltage` (V).
-    fn no_load_wheel_rate(&self, voltage: &Bound<'_, PyAny>) -> PyResult<f64> {
-        Ok(self.inner.no_load_wheel_rate(scalar(voltage, "voltage")?))
+    fn no_load_wheel_rate(&self, voltage: Real<n::voltage>) -> f64 {
+        self.inner.no_load_wheel_rate(voltage.0)
     }
     /// Wheel torque at stall (N m) at `voltage` (V).
-    fn stall_wheel_torque(&self, voltage: &Bound<'_, PyAny>) -> PyResult<f64> {
-        Ok(self.inner.stall_wheel_torque(scalar(voltage, "voltage")?))
+    fn stall_wheel_torque(&self, voltage: Real<n::voltage>) -> f64 {
+        self.inner.stall_wheel_torque(voltage.0)
     }
     /// (wheel torque (N m), current (A)) at `voltage` (V) and wheel rate `wheel_rate` (rad/s).
     fn wheel_torque(
         &self,
-        voltage: &Bound<'_, PyAny>,
-        wheel_rate: &Bound<'_, PyAny>,
-    ) -> PyResult<(f64, f64)> {
-        let voltage = scalar(voltage, "voltage")?;
-        let wheel_rate = scalar(wheel_rate, "wheel_rate")?;
-        Ok(self.inner.wheel_torque(voltage, wheel_rate))
+        voltage: Real<n::voltage>,
+        wheel_rate: Real<n::wheel_rate>,
+    ) -> (f64, f64) {
+        self.inner.wheel_torque(voltage.0, wheel_rate.0)
     }
 
     fn __eq__(&self, other: &Self) -> bool {
@@ -216,17 +203,17 @@ impl PyContact {
     #[new]
     #[pyo3(signature = (*, friction=None, slip_velocity=None, roller_damping=None, gravity=None))]
     fn new(
-        friction: Option<&Bound<'_, PyAny>>,
-        slip_velocity: Option<&Bound<'_, PyAny>>,
-        roller_damping: Option<&Bound<'_, PyAny>>,
-        gravity: Option<&Bound<'_, PyAny>>,
+        friction: Option<Real<n::friction>>,
+        slip_velocity: Option<Real<n::slip_velocity>>,
+        roller_damping: Option<Real<n::roller_damping>>,
+        gravity: Option<Real<n::gravity>>,
     ) -> PyResult<Self> {
         let d = Contact::default();
         let inner = Contact {
-            friction: scalar_or(friction, "friction", d.friction)?,
-            slip_velocity: scalar_or(slip_velocity, "slip_velocity", d.slip_velocity)?,
-            roller_damping: scalar_or(roller_damping, "roller_damping", d.roller_damping)?,
-            gravity: scalar_or(gravity, "gravity", d.gravity)?,
+            friction: friction.map_or(d.friction, |v| v.0),
+            slip_velocity: slip_velocity.map_or(d.slip_velocity, |v| v.0),
+            roller_damping: roller_damping.map_or(d.roller_damping, |v| v.0),
+            gravity: gravity.map_or(d.gravity, |v| v.0),
         };
         core(inner.validate())?;
         Ok(Self { inner })
@@ -284,16 +271,16 @@ pub struct PySensors {
 #[pymethods]
 impl PySensors {
     #[new]
-    #[pyo3(signature = (*, source=Given::Absent, tracker_noise=None, imu_noise=None,
+    #[pyo3(signature = (*, source=Text::of(Sensors::default().source.name()), tracker_noise=None, imu_noise=None,
         imu_bias=None, encoder_counts=None, speed_window=None, delay=None),
         text_signature = "(*, source='tracker', tracker_noise=None, imu_noise=None, \
         imu_bias=None, encoder_counts=None, speed_window=None, delay=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        source: Given<'_>,
-        tracker_noise: Option<&Bound<'_, PyAny>>,
-        imu_noise: Option<&Bound<'_, PyAny>>,
-        imu_bias: Option<&Bound<'_, PyAny>>,
+        source: Text<n::source>,
+        tracker_noise: Option<Real<n::tracker_noise>>,
+        imu_noise: Option<Real<n::imu_noise>>,
+        imu_bias: Option<Real<n::imu_bias>>,
         encoder_counts: Option<&Bound<'_, PyAny>>,
         speed_window: Option<&Bound<'_, PyAny>>,
         delay: Option<&Bound<'_, PyAny>>,
@@ -307,18 +294,10 @@ impl PySensors {
             u64::from(u32::MAX),
         )?;
         let inner = Sensors {
-            source: core(
-                source
-                    .string(
-                        "source",
-                        "'tracker', 'odometry' or 'odometry_imu'",
-                        "tracker",
-                    )?
-                    .parse::<PoseSource>(),
-            )?,
-            tracker_noise: scalar_or(tracker_noise, "tracker_noise", d.tracker_noise)?,
-            imu_noise: scalar_or(imu_noise, "imu_noise", d.imu_noise)?,
-            imu_bias: scalar_or(imu_bias, "imu_bias", d.imu_bias)?,
+            source: core(source.0.parse::<PoseSource>())?,
+            tracker_noise: tracker_noise.map_or(d.tracker_noise, |v| v.0),
+            imu_noise: imu_noise.map_or(d.imu_noise, |v| v.0),
+            imu_bias: imu_bias.map_or(d.imu_bias, |v| v.0),
             encoder_counts: u32::try_from(counts).unwrap_or(u32::MAX),
             speed_window: count_or(speed_window, "speed_window", d.speed_window as u64, max)?
                 as usize,
@@ -414,34 +393,36 @@ pub struct PyMultipliers {
 #[pymethods]
 impl PyMultipliers {
     #[new]
-    #[pyo3(signature = (*, mass=Given::Absent, yaw_inertia=Given::Absent, wheel_inertia=Given::Absent, rotor_inertia=Given::Absent, contact_friction=Given::Absent, roller_damping=Given::Absent, resistance=Given::Absent, torque_constant=Given::Absent, back_emf_constant=Given::Absent, motor_friction=Given::Absent, efficiency=Given::Absent),
+    #[pyo3(signature = (*, mass=Real::of(1.0), yaw_inertia=Real::of(1.0), wheel_inertia=Real::of(1.0), rotor_inertia=Real::of(1.0),
+        contact_friction=Real::of(1.0), roller_damping=Real::of(1.0), resistance=Real::of(1.0), torque_constant=Real::of(1.0),
+        back_emf_constant=Real::of(1.0), motor_friction=Real::of(1.0), efficiency=Real::of(1.0)),
         text_signature = "(*, mass=1.0, yaw_inertia=1.0, wheel_inertia=1.0, rotor_inertia=1.0, contact_friction=1.0, roller_damping=1.0, resistance=1.0, torque_constant=1.0, back_emf_constant=1.0, motor_friction=1.0, efficiency=1.0)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        mass: Given<'_>,
-        yaw_inertia: Given<'_>,
-        wheel_inertia: Given<'_>,
-        rotor_inertia: Given<'_>,
-        contact_friction: Given<'_>,
-        roller_damping: Given<'_>,
-        resistance: Given<'_>,
-        torque_constant: Given<'_>,
-        back_emf_constant: Given<'_>,
-        motor_friction: Given<'_>,
-        efficiency: Given<'_>,
+        mass: Real<n::mass>,
+        yaw_inertia: Real<n::yaw_inertia>,
+        wheel_inertia: Real<n::wheel_inertia>,
+        rotor_inertia: Real<n::rotor_inertia>,
+        contact_friction: Real<n::contact_friction>,
+        roller_damping: Real<n::roller_damping>,
+        resistance: Real<n::resistance>,
+        torque_constant: Real<n::torque_constant>,
+        back_emf_constant: Real<n::back_emf_constant>,
+        motor_friction: Real<n::motor_friction>,
+        efficiency: Real<n::efficiency>,
     ) -> PyResult<Self> {
         let inner = Multipliers {
-            mass: mass.scalar("mass", 1.0)?,
-            yaw_inertia: yaw_inertia.scalar("yaw_inertia", 1.0)?,
-            wheel_inertia: wheel_inertia.scalar("wheel_inertia", 1.0)?,
-            rotor_inertia: rotor_inertia.scalar("rotor_inertia", 1.0)?,
-            contact_friction: contact_friction.scalar("contact_friction", 1.0)?,
-            roller_damping: roller_damping.scalar("roller_damping", 1.0)?,
-            resistance: resistance.scalar("resistance", 1.0)?,
-            torque_constant: torque_constant.scalar("torque_constant", 1.0)?,
-            back_emf_constant: back_emf_constant.scalar("back_emf_constant", 1.0)?,
-            motor_friction: motor_friction.scalar("motor_friction", 1.0)?,
-            efficiency: efficiency.scalar("efficiency", 1.0)?,
+            mass: mass.0,
+            yaw_inertia: yaw_inertia.0,
+            wheel_inertia: wheel_inertia.0,
+            rotor_inertia: rotor_inertia.0,
+            contact_friction: contact_friction.0,
+            roller_damping: roller_damping.0,
+            resistance: resistance.0,
+            torque_constant: torque_constant.0,
+            back_emf_constant: back_emf_constant.0,
+            motor_friction: motor_friction.0,
+            efficiency: efficiency.0,
         };
         core(inner.validate())?;
         Ok(Self { inner })

@@ -94,6 +94,8 @@ pub trait Plant {
 
 /// One of the core's plants, for callers that choose the kind at run time (the bindings, the
 /// Monte-Carlo trial builder). Each call dispatches with one `match`.
+// One value per run (never stored in bulk): a box would only add an indirection to every step.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum AnyPlant {
     /// The paper's rigid body.
