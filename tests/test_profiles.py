@@ -986,3 +986,46 @@ def test_error_classes_are_value_errors():
         P.grid(P.step(ORIGIN, [1, 0, 0]), 0.1, t_end=-1.0)
     with pytest.raises(InvalidParameterError, match="distance"):
         P.jerk_limited_times(-1.0, 1.0, 1.0, 1.0)
+
+
+# --------------------------------------------------------------------------------------------
+# The package's public names (the former single module's, all still importable from here)
+# --------------------------------------------------------------------------------------------
+
+#: ``__all__`` of ``mecanum_adrc.profiles`` before it became a package.
+PUBLIC_NAMES = [
+    "ScalingSample",
+    "ProfileSample",
+    "TimeScaling",
+    "StepScaling",
+    "TrapezoidalScaling",
+    "CubicScaling",
+    "QuinticScaling",
+    "JerkLimitedScaling",
+    "CallableScaling",
+    "JerkLimitedTimes",
+    "jerk_limited_times",
+    "jerk_limited_trajectory",
+    "Profile",
+    "step",
+    "trapezoid",
+    "cubic",
+    "quintic",
+    "jerk_limited",
+    "from_scaling",
+    "make",
+    "grid",
+    "PROFILES",
+]
+#: Other names of the former module's ``dir()`` that users could import (its exceptions).
+OTHER_NAMES = ["InvalidParameterError", "InvalidTypeError", "ShapeError"]
+
+
+def test_public_names_are_importable_from_the_package():
+    assert P.__all__ == PUBLIC_NAMES
+    assert set(PUBLIC_NAMES + OTHER_NAMES) <= set(dir(P))
+    for name in OTHER_NAMES:
+        assert getattr(P, name) is getattr(exceptions, name)
+    namespace: dict[str, object] = {}
+    exec(f"from mecanum_adrc.profiles import {', '.join(PUBLIC_NAMES)}", namespace)
+    assert all(namespace[n] is getattr(P, n) for n in PUBLIC_NAMES)

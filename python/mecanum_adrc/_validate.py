@@ -1,0 +1,342 @@
+"""Argument checks of the Python modules, with the rules of the binding's extractors.
+
+The Rust binding (``crates/adrc-py/src/convert.rs``) and these functions apply the same rules:
+
+* a *real number* is a Python ``int`` or ``float`` or a NumPy integer or floating-point scalar;
+  ``bool`` and ``numpy.bool_``, complex numbers, strings, bytes, arrays and other objects are
+  refused with :class:`~mecanum_adrc.exceptions.InvalidTypeError`;
+* a non-finite value where a finite one is required, and a value outside its domain (``> 0``,
+  ``>= 0``, an interval, one of a set of options), raise
+  :class:`~mecanum_adrc.exceptions.InvalidParameterError`;
+* arrays must have an integer or floating-point dtype (kinds ``i``, ``u``, ``f``); lists and
+  tuples of a fixed length hold real numbers; a wrong length or shape, a ragged nested sequence,
+  or a bare number where a sequence is expected raise :class:`~mecanum_adrc.exceptions.ShapeError`;
+* a flag is a Python ``bool`` only (not ``numpy.bool_``, not a number: that catches swapped
+  arguments);
+* a count is an ``int`` or a NumPy integer (not a ``bool``) within its range.
+
+Messages have the binding's form ``"{name} must be {expected}, got {got}"`` (for shapes ``"{name}
+must have {expected}, got {got}"``) and always name the argument.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Collection, Mapping
+from typing import Any, TypeVar
+
+import numpy as np
+
+from .exceptions import InvalidParameterError, InvalidTypeError, ShapeError
+
+__all__ = [
+    "REAL_TYPES",
+    "all_finite",
+    "array",
+    "count",
+    "finite",
+    "flag",
+    "fraction",
+    "function",
+    "instance",
+    "is_real",
+    "non_negative",
+    "non_negative_array",
+    "option",
+    "per_axis",
+    "positive",
+    "positive_array",
+    "real",
+    "rows3",
+    "shape_error",
+    "type_error",
+    "value_error",
+    "vector",
+]
+
+#: The scalar types of a real number (``bool`` and ``numpy.bool_`` are excluded by :func:`is_real`).
+REAL_TYPES = (int, float, np.integer, np.floating)
+
+_NOT_ARRAYS = (str, bytes, bytearray, bool, np.bool_, complex, Mapping)
+
+T = TypeVar("T")
+
+
+# --------------------------------------------------------------------------------------------
+# Errors
+# --------------------------------------------------------------------------------------------
+
+
+def type_error(name: str, expected: str, got: str) -> InvalidTypeError:
+    """``InvalidTypeError("{name} must be {expected}, got {got}")``."""
+    return InvalidTypeError(f"{name} must be {expected}, got {got}")
+
+
+def value_error(name: str, expected: str, got: Any) -> InvalidParameterError:
+    """``InvalidParameterError("{name} must be {expected}, got {got}")``."""
+    return InvalidParameterError(f"{name} must be {expected}, got {got}")
+
+
+def shape_error(name: str, expected: str, got: str) -> ShapeError:
+    """``ShapeError("{name} must have {expected}, got {got}")``."""
+    return ShapeError(f"{name} must have {expected}, got {got}")
+
+
+def _unit(text: str, unit: str) -> str:
+    return f"{text} ({unit})" if unit else text
+
+
+def _dtype(arr: np.ndarray) -> str:
+    return f"an array of dtype {arr.dtype}"
+
+
+def _first_bad(arr: np.ndarray, bad: np.ndarray) -> str:
+    """The first entry of ``arr`` where ``bad`` holds, with its index (none for a 0-d array)."""
+    if arr.ndim == 0:
+        return repr(float(arr))
+    idx = tuple(int(i) for i in np.argwhere(bad)[0])
+    return f"{float(arr[idx])!r} at index {idx[0] if len(idx) == 1 else idx}"
+
+
+# --------------------------------------------------------------------------------------------
+# Scalars
+# --------------------------------------------------------------------------------------------
+
+
+def is_real(value: Any) -> bool:
+    """Whether ``value`` is a real number: an int or float, Python or NumPy, not a bool."""
+    return isinstance(value, REAL_TYPES) and not isinstance(value, (bool, np.bool_))
+
+
+def real(value: Any, name: str, expected: str = "a real number") -> float:
+    """``value`` as a float; NaN and infinities pass (see :func:`finite`).
+
+    Raises
+    ------
+    InvalidTypeError
+        ``value`` is not a real number (``expected`` says what is).
+    InvalidParameterError
+        An int beyond the float range.
+    """
+    if type(value) is float:
+        return value
+    if not is_real(value):
+        raise type_error(name, expected, type(value).__name__)
+    try:
+        return float(value)
+    except OverflowError:
+        bits = int(value).bit_length()
+        raise value_error(name, "within the float range", f"an int of {bits} bits") from None
+
+
+def finite(value: Any, name: str, unit: str = "") -> float:
+    """A finite real number (``unit`` for the messages)."""
+    x = real(value, name, _unit("a real number", unit))
+    if not math.isfinite(x):
+        raise value_error(name, _unit("finite", unit), repr(x))
+    return x
+
+
+def positive(value: Any, name: str, unit: str = "") -> float:
+    """A finite real number > 0 (``unit`` for the messages)."""
+    x = real(value, name, _unit("a real number > 0", unit))
+    if not 0.0 < x < math.inf:  # also false for NaN
+        raise value_error(name, _unit("finite and > 0", unit), repr(x))
+    return x
+
+
+def non_negative(value: Any, name: str, unit: str = "") -> float:
+    """A finite real number >= 0 (``unit`` for the messages)."""
+    x = real(value, name, _unit("a real number >= 0", unit))
+    if not 0.0 <= x < math.inf:
+        raise value_error(name, _unit("finite and >= 0", unit), repr(x))
+    return x
+
+
+def fraction(value: Any, name: str, upper: float = 1.0, *, inclusive: bool = False) -> float:
+    """A real number in the open interval ``(0, upper)``, or in ``(0, upper]`` if ``inclusive``."""
+    interval = f"(0, {upper}]" if inclusive else f"(0, {upper})"
+    x = real(value, name, f"a real number in {interval}")
+    if not (0.0 < x <= upper if inclusive else 0.0 < x < upper):
+        raise value_error(name, f"in {interval}", repr(x))
+    return x
+
+
+def flag(value: Any, name: str) -> bool:
+    """A Python ``bool`` (numbers and ``numpy.bool_`` are refused, to catch swapped arguments)."""
+    if not isinstance(value, bool):
+        raise type_error(name, "True or False", type(value).__name__)
+    return value
+
+
+def count(value: Any, name: str, minimum: int = 0, maximum: int = 2**64 - 1) -> int:
+    """An integer in ``[minimum, maximum]``: an ``int`` or a NumPy integer, not a ``bool``."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise type_error(name, "an integer", type(value).__name__)
+    v = int(value)
+    if not minimum <= v <= maximum:
+        raise value_error(name, f"an integer in [{minimum}, {maximum}]", v)
+    return v
+
+
+def option(value: Any, name: str, choices: Collection[str]) -> str:
+    """One of the strings ``choices``."""
+    known = f"one of {list(choices)}"
+    if not isinstance(value, str):
+        raise type_error(name, known, type(value).__name__)
+    if value not in choices:
+        raise value_error(name, known, repr(value))
+    return value
+
+
+def instance(value: Any, name: str, cls: type[T] | tuple[type, ...], expected: str) -> T:
+    """``value`` if it is an instance of ``cls`` (``expected`` names the class for the message)."""
+    if not isinstance(value, cls):
+        raise type_error(name, expected, type(value).__name__)
+    return value  # type: ignore[return-value]
+
+
+def function(value: Any, name: str, expected: str) -> Callable[..., Any]:
+    """``value`` if it is callable (``expected`` describes the call for the message)."""
+    if not callable(value):
+        raise type_error(name, expected, type(value).__name__)
+    return value
+
+
+# --------------------------------------------------------------------------------------------
+# Arrays
+# --------------------------------------------------------------------------------------------
+
+
+def array(value: Any, name: str, expected: str = "an array of real numbers") -> np.ndarray:
+    """``value`` as a float64 array of any shape, values unchecked (see :func:`all_finite`).
+
+    Real numbers, and anything NumPy converts to an integer or floating-point array, are
+    accepted (the array itself when it is already float64).
+
+    Raises
+    ------
+    InvalidTypeError
+        ``None``, a string, bytes, a bool, a complex number, a mapping, or an array of another
+        dtype (bool, complex, object, string).
+    ShapeError
+        A ragged nested sequence.
+    InvalidParameterError
+        An int beyond the float range.
+    """
+    if is_real(value):  # the fast path of a scalar; float() also takes ints beyond int64
+        return np.array(real(value, name, expected))
+    if value is None or isinstance(value, _NOT_ARRAYS):
+        raise type_error(name, expected, type(value).__name__)
+    try:
+        arr = np.asarray(value)
+    except ValueError:  # a ragged nested sequence
+        raise shape_error(name, "a rectangular shape", "a ragged sequence") from None
+    except TypeError:  # a failing __array__
+        raise type_error(name, expected, type(value).__name__) from None
+    if arr.dtype.kind not in "iuf":
+        raise type_error(name, expected, _dtype(arr))
+    return arr.astype(np.float64, copy=False)
+
+
+def all_finite(arr: np.ndarray, name: str) -> np.ndarray:
+    """``arr`` if every entry is finite; else the first bad one is named in the message."""
+    ok = np.isfinite(arr)
+    if not ok.all():
+        raise value_error(name, "finite", _first_bad(arr, ~ok))
+    return arr
+
+
+def _bounded(arr: np.ndarray, name: str, unit: str, strict: bool) -> np.ndarray:
+    ok = np.isfinite(arr) & ((arr > 0.0) if strict else (arr >= 0.0))
+    if not ok.all():
+        bound = "> 0" if strict else ">= 0"
+        raise value_error(name, _unit(f"finite and {bound}", unit), _first_bad(arr, ~ok))
+    return arr
+
+
+def positive_array(value: Any, name: str, unit: str = "") -> np.ndarray:
+    """:func:`array` with every entry finite and > 0."""
+    return _bounded(array(value, name, _unit("real numbers > 0", unit)), name, unit, True)
+
+
+def non_negative_array(value: Any, name: str, unit: str = "") -> np.ndarray:
+    """:func:`array` with every entry finite and >= 0."""
+    return _bounded(array(value, name, _unit("real numbers >= 0", unit)), name, unit, False)
+
+
+def vector(
+    value: Any, name: str, n: int | None = 3, *, expected: str = "", finite: bool = True
+) -> np.ndarray:
+    """``n`` real numbers from a list, a tuple or a 1-D array, as a new float64 array.
+
+    Parameters
+    ----------
+    value : list, tuple or numpy.ndarray
+        The numbers.
+    name : str
+        Argument name for the messages.
+    n : int or None
+        Required length; ``None`` checks the types only (any length and shape).
+    expected : str
+        What is expected, for the messages (default ``"a sequence of n real numbers"``).
+    finite : bool
+        Whether NaN and infinities are refused.
+
+    Raises
+    ------
+    InvalidTypeError
+        Not a list, tuple or array; an item that is not a real number; an array of a dtype
+        other than integer or floating point.
+    ShapeError
+        Another length or shape, or a bare number.
+    InvalidParameterError
+        A NaN or infinite entry (with ``finite``).
+    """
+    length = "" if n is None else f" {n}"
+    what = expected or f"a sequence of{length} real numbers"
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind not in "iuf":
+            raise type_error(name, what, _dtype(value))
+        if n is not None and value.shape != (n,):
+            raise shape_error(name, f"shape ({n},)", f"shape {value.shape}")
+        arr = value.astype(np.float64)
+    elif isinstance(value, (list, tuple)):
+        if n is not None and len(value) != n:
+            raise shape_error(name, f"length {n}", f"length {len(value)}")
+        arr = np.array([_item(x, name, what) for x in value], dtype=np.float64)
+    elif is_real(value):
+        raise shape_error(name, "a length" if n is None else f"length {n}", "a bare number")
+    else:
+        raise type_error(name, what, type(value).__name__)
+    return all_finite(arr, name) if finite else arr
+
+
+def _item(x: Any, name: str, expected: str) -> float:
+    if not is_real(x):
+        raise type_error(name, expected, f"an item of type {type(x).__name__}")
+    return real(x, name, expected)
+
+
+def per_axis(
+    value: Any, name: str, n: int = 3, *, expected: str = "", finite: bool = True
+) -> np.ndarray:
+    """A real number (the same on every axis) or a sequence of ``n``, as an array of shape (n,).
+
+    Lists, tuples and arrays (of any rank) are sequences and go to :func:`vector`; anything else
+    must be a real number.
+    """
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return vector(value, name, n, expected=expected, finite=finite)
+    x = real(value, name, expected or f"a real number or a sequence of {n} real numbers")
+    if finite and not math.isfinite(x):
+        raise value_error(name, "finite", repr(x))
+    return np.full(n, x)
+
+
+def rows3(value: Any, name: str) -> np.ndarray:
+    """An array of shape ``(N, 3)``, ``N >= 1``, as float64 (values unchecked)."""
+    arr = array(value, name, "an array of real numbers of shape (N, 3)")
+    if arr.ndim != 2 or arr.shape[1] != 3 or arr.shape[0] == 0:
+        raise shape_error(name, "shape (N, 3) with N >= 1", f"shape {arr.shape}")
+    return arr
