@@ -48,7 +48,12 @@ __all__ = [
     "positive_array",
     "real",
     "rows3",
+    "same_shape",
+    "sample_times",
     "shape_error",
+    "signal",
+    "signal_pair",
+    "timed_signal",
     "type_error",
     "value_error",
     "vector",
@@ -340,3 +345,70 @@ def rows3(value: Any, name: str) -> np.ndarray:
     if arr.ndim != 2 or arr.shape[1] != 3 or arr.shape[0] == 0:
         raise shape_error(name, "shape (N, 3) with N >= 1", f"shape {arr.shape}")
     return arr
+
+
+# --------------------------------------------------------------------------------------------
+# Sampled signals (the metrics)
+# --------------------------------------------------------------------------------------------
+
+
+def sample_times(t: Any, min_len: int = 2) -> np.ndarray:
+    """Sample times ``t`` (s): 1-D, at least ``min_len`` of them, finite, strictly increasing."""
+    tt = array(t, "t", "an array of sample times (s)")
+    if tt.ndim != 1:
+        raise shape_error("t", "shape (N,)", f"shape {tt.shape}")
+    if tt.size < min_len:
+        raise shape_error("t", f"at least {min_len} samples", f"{tt.size}")
+    all_finite(tt, "t")
+    steps = np.diff(tt)
+    if np.any(steps <= 0):
+        i = int(np.flatnonzero(steps <= 0)[0])
+        got = f"t[{i + 1}] = {tt[i + 1]!r} <= t[{i}] = {tt[i]!r}"
+        raise value_error("t", "strictly increasing", got)
+    return tt
+
+
+def signal(y: Any, name: str, n: int | None = None, min_len: int = 1) -> tuple[np.ndarray, bool]:
+    """A finite signal of shape (N,) or (N, m): ``(Y, one_d)`` with ``Y`` of shape (N, m);
+    ``n`` is the number of samples it must have (that of ``t``)."""
+    a = array(y, name, "an array of real numbers of shape (N,) or (N, m)")
+    if a.ndim not in (1, 2) or a.ndim == 2 and a.shape[1] < 1:
+        raise shape_error(name, "shape (N,) or (N, m) with m >= 1", f"shape {a.shape}")
+    one_d = a.ndim == 1
+    if one_d:
+        a = a[:, None]
+    if n is not None and a.shape[0] != n:
+        raise shape_error(name, f"{n} samples, as t", f"{a.shape[0]}")
+    if a.shape[0] < min_len:
+        raise shape_error(name, f"at least {min_len} samples", f"{a.shape[0]}")
+    return all_finite(a, name), one_d
+
+
+def same_shape(
+    a: np.ndarray, b: np.ndarray, names: tuple[str, str], one_d: tuple[bool, bool]
+) -> None:
+    """Raise :class:`ShapeError` naming ``names[1]`` unless the signals ``a`` and ``b`` (from
+    :func:`signal`, with their ``one_d`` flags) have the same shape."""
+    if a.shape != b.shape or one_d[0] != one_d[1]:
+        sa, sb = ((x.shape[0],) if one else x.shape for x, one in zip((a, b), one_d, strict=True))
+        raise shape_error(names[1], f"the shape of {names[0]}, {sa}", f"shape {sb}")
+
+
+def signal_pair(
+    a: Any, b: Any, n: int | None = None, names: tuple[str, str] = ("y", "ref")
+) -> tuple[np.ndarray, np.ndarray, bool]:
+    """Two signals of the same shape (:func:`signal`, :func:`same_shape`): ``(A, B, one_d)``."""
+    A, one_a = signal(a, names[0], n)
+    B, one_b = signal(b, names[1], n)
+    same_shape(A, B, names, (one_a, one_b))
+    return A, B, one_a
+
+
+def timed_signal(
+    t: Any, y: Any, name: str, min_len: int = 2
+) -> tuple[np.ndarray, np.ndarray, bool]:
+    """Sample times (:func:`sample_times`) and a signal of as many samples (:func:`signal`):
+    ``(t, Y, one_d)``."""
+    tt = sample_times(t, min_len)
+    Y, one_d = signal(y, name, tt.size)
+    return tt, Y, one_d
