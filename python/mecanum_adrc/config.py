@@ -30,10 +30,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from . import _core
-from .exceptions import InvalidParameterError, InvalidTypeError, ShapeError
+from . import _core, _validate
+from .exceptions import InvalidParameterError
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -178,67 +176,27 @@ def dump_config(config: Config | None = None) -> str:
 
 
 def _section(data: Mapping[str, Any], name: str, keys: tuple[str, ...]) -> dict[str, Any]:
-    sec = data.get(name, {})
-    if not isinstance(sec, Mapping):
-        raise InvalidTypeError(f"[{name}] must be a table, got {type(sec).__name__}")
+    sec = _validate.instance(data.get(name, {}), f"[{name}]", Mapping, "a table")
     unknown = sorted(set(sec) - set(keys))
     if unknown:
         raise InvalidParameterError(f"[{name}] has unknown keys {unknown}; known: {list(keys)}")
     return dict(sec)
 
 
-def _is_real(x: Any) -> bool:
-    """An int or a float (Python or NumPy), not a bool."""
-    return isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(
-        x, (bool, np.bool_)
-    )
-
-
-def _number(value: Any, name: str) -> float:
-    """``value`` as a float; wrong types raise :class:`InvalidTypeError`, NaN
-    :class:`InvalidParameterError`."""
-    if not _is_real(value):
-        raise InvalidTypeError(f"{name} must be a number, got {type(value).__name__} {value!r}")
-    v = float(value)
-    if math.isnan(v):
-        raise InvalidParameterError(f"{name} must be a number, got NaN")
-    return v
-
-
 def _tuple3(value: Any, name: str) -> tuple[float, float, float]:
-    if isinstance(value, (str, bytes, bytearray, Mapping)) or not isinstance(
-        value, (list, tuple, np.ndarray)
-    ):
-        raise InvalidTypeError(
-            f"{name} must be a list of 3 numbers, got {type(value).__name__} {value!r}"
-        )
-    if (isinstance(value, np.ndarray) and value.ndim != 1) or len(value) != 3:
-        shape = value.shape if isinstance(value, np.ndarray) else (len(value),)
-        raise ShapeError(f"{name} must be a list of 3 numbers, got shape {shape}")
-    out = []
-    for x in value:
-        if not _is_real(x):
-            raise InvalidTypeError(f"{name} must hold numbers, got {value!r}")
-        if not math.isfinite(x):
-            raise InvalidParameterError(f"{name} must hold finite numbers, got {value!r}")
-        out.append(float(x))
-    return (out[0], out[1], out[2])
-
-
-def _option(value: Any, name: str) -> str:
-    if not isinstance(value, str):
-        raise InvalidTypeError(f"{name} must be a string, got {type(value).__name__} {value!r}")
-    return value
+    """Three finite real numbers (a pose, m, m, rad) as a tuple of floats."""
+    x, y, theta = _validate.vector(value, name, 3, expected="a list of 3 real numbers").tolist()
+    return (x, y, theta)
 
 
 def _profiles(value: Any, name: str) -> tuple[str, ...]:
-    if not isinstance(value, (list, tuple)):
-        raise InvalidTypeError(
-            f"{name} must be a list of profile names, got {type(value).__name__} {value!r}"
-        )
+    """A list (or tuple) of profile names, as a tuple; the names are checked by
+    :func:`validate_experiment`."""
+    expected = "a list of profile names"
+    _validate.instance(value, name, (list, tuple), expected)
     for p in value:
         if not isinstance(p, str):
-            raise InvalidTypeError(f"{name} must hold profile names (strings), got {value!r}")
+            raise _validate.type_error(name, expected, f"an item of type {type(p).__name__}")
     return tuple(value)
 
 
@@ -248,21 +206,17 @@ def _experiment(sec: dict[str, Any]) -> ExperimentConfig:
     for key in ("start", "goal"):
         if key in sec:
             kw[key] = _tuple3(sec[key], f"experiment.{key}")
-    for key in ("duration", "settle", "accel_fraction", "shaping_rate", "shaping_jerk"):
+    for key in ("duration", "settle", "accel_fraction"):
         if key in sec:
-            v = _number(sec[key], f"experiment.{key}")
-            if not key.startswith("shaping") and not math.isfinite(v):
-                raise InvalidParameterError(f"experiment.{key} must be finite, got {v!r}")
-            kw[key] = v
-    for key in ("plant", "sensors"):
+            kw[key] = _validate.finite(sec[key], f"experiment.{key}")
+    for key in ("shaping_rate", "shaping_jerk"):  # inf: no shaping
         if key in sec:
-            kw[key] = _option(sec[key], f"experiment.{key}")
+            kw[key] = _validate.real(sec[key], f"experiment.{key}")
+    for key, choices in (("plant", PLANTS), ("sensors", SENSORS)):
+        if key in sec:
+            kw[key] = _validate.option(sec[key], f"experiment.{key}", choices)
     if "anti_windup" in sec:
-        if not isinstance(sec["anti_windup"], bool):
-            raise InvalidTypeError(
-                f"experiment.anti_windup must be true or false, got {sec['anti_windup']!r}"
-            )
-        kw["anti_windup"] = sec["anti_windup"]
+        kw["anti_windup"] = _validate.flag(sec["anti_windup"], "experiment.anti_windup")
     if "profiles" in sec:
         kw["profiles"] = _profiles(sec["profiles"], "experiment.profiles")
     exp = dataclasses.replace(base, **kw)
@@ -273,35 +227,29 @@ def _experiment(sec: dict[str, Any]) -> ExperimentConfig:
 def validate_experiment(exp: ExperimentConfig) -> None:
     """Raise :class:`InvalidTypeError` for an experiment of the wrong type or with fields of the
     wrong types, :class:`InvalidParameterError` for one that cannot run."""
-    if not isinstance(exp, ExperimentConfig):
-        raise InvalidTypeError(f"experiment must be an ExperimentConfig, got {type(exp).__name__}")
-    _option(exp.plant, "plant")
-    _option(exp.sensors, "sensors")
+    _validate.instance(exp, "experiment", ExperimentConfig, "an ExperimentConfig")
+    # the types first, then the values
+    for key in ("plant", "sensors"):
+        _validate.instance(getattr(exp, key), key, str, "a str")
     _profiles(exp.profiles, "profiles")
     for key in ("duration", "settle", "accel_fraction", "shaping_rate", "shaping_jerk"):
-        _number(getattr(exp, key), key)
+        _validate.real(getattr(exp, key), key)
     for key in ("start", "goal"):
         _tuple3(getattr(exp, key), key)
-    if exp.plant not in PLANTS:
-        raise InvalidParameterError(f"plant must be one of {list(PLANTS)}, got {exp.plant!r}")
-    if exp.sensors not in SENSORS:
-        raise InvalidParameterError(f"sensors must be one of {list(SENSORS)}, got {exp.sensors!r}")
+    _validate.option(exp.plant, "plant", PLANTS)
+    _validate.option(exp.sensors, "sensors", SENSORS)
     for key in ("shaping_rate", "shaping_jerk"):
         v = getattr(exp, key)
         if not v > 0:
-            raise InvalidParameterError(f"{key} must be > 0 (inf: off), got {v}")
+            raise _validate.value_error(key, "> 0 (inf: off)", v)
     bad = [p for p in exp.profiles if p not in PROFILE_ORDER]
     if bad or not exp.profiles:
-        raise InvalidParameterError(
-            f"profiles must be a non-empty subset of {list(PROFILE_ORDER)}, "
-            f"got {list(exp.profiles)}"
+        raise _validate.value_error(
+            "profiles", f"a non-empty subset of {list(PROFILE_ORDER)}", list(exp.profiles)
         )
-    if not exp.duration > 0 or not math.isfinite(exp.duration):
-        raise InvalidParameterError(f"duration must be > 0 s and finite, got {exp.duration}")
-    if not exp.settle >= 0 or not math.isfinite(exp.settle):
-        raise InvalidParameterError(f"settle must be >= 0 s and finite, got {exp.settle}")
-    if not 0 < exp.accel_fraction <= 0.5:
-        raise InvalidParameterError(f"accel_fraction must be in (0, 0.5], got {exp.accel_fraction}")
+    _validate.positive(exp.duration, "duration", "s")
+    _validate.non_negative(exp.settle, "settle", "s")
+    _validate.fraction(exp.accel_fraction, "accel_fraction", 0.5, inclusive=True)
     if tuple(exp.start) == tuple(exp.goal):
         raise InvalidParameterError("goal must differ from start: the move has no size")
 
@@ -316,10 +264,7 @@ def from_dict(data: Mapping[str, Any]) -> Config:
     InvalidParameterError
         Unknown sections or keys, or invalid values (the message names them).
     """
-    if not isinstance(data, Mapping):
-        raise InvalidTypeError(
-            f"data must be a mapping of sections (parsed TOML), got {type(data).__name__}"
-        )
+    _validate.instance(data, "data", Mapping, "a mapping of sections (parsed TOML)")
     unknown = sorted(set(data) - {"robot", "gains", "controller", "experiment"})
     if unknown:
         raise InvalidParameterError(
@@ -346,8 +291,7 @@ def load_config(path: str | Path) -> Config:
     InvalidParameterError
         The file is not valid TOML or holds invalid values.
     """
-    if not isinstance(path, (str, bytes, os.PathLike)):
-        raise InvalidTypeError(f"path must be a str or os.PathLike, got {type(path).__name__}")
+    _validate.instance(path, "path", (str, bytes, os.PathLike), "a str or os.PathLike")
     try:
         with open(path, "rb") as f:
             data = tomllib.load(f)

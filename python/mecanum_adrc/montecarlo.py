@@ -15,15 +15,14 @@ from __future__ import annotations
 
 import math
 import sys
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from . import _core, metrics, profiles
+from . import _core, _validate, metrics, profiles
 from .config import PROFILE_ORDER, Config, default_config, validate_experiment
-from .exceptions import InvalidParameterError, InvalidTypeError
 
 __all__ = [
     "MonteCarloResult",
@@ -77,42 +76,9 @@ class Randomization:
         # Types only: the values (ranges, finiteness, lengths) are checked when a run uses them,
         # so that a Randomization can be built first and rejected by monte_carlo.
         for name in ("mass", "inertia", "friction", "motor"):
-            _check_real(getattr(self, name), name)
+            _validate.real(getattr(self, name), name)
         for name in ("disturbance", "noise"):
-            _check_reals(getattr(self, name), name)
-
-
-def _check_real(value: Any, name: str) -> None:
-    """Ints, floats and NumPy numbers pass; bool and the rest raise InvalidTypeError."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(
-        value, (int, float, np.integer, np.floating)
-    ):
-        raise InvalidTypeError(f"{name} must be a number, got {type(value).__name__} {value!r}")
-
-
-def _check_reals(value: Any, name: str) -> None:
-    """A sequence (or array) of numbers; its length is checked where it is used."""
-    if isinstance(value, (str, bytes, bytearray, Mapping)) or not isinstance(
-        value, (Sequence, np.ndarray)
-    ):
-        raise InvalidTypeError(
-            f"{name} must be a sequence of 3 numbers, got {type(value).__name__} {value!r}"
-        )
-    for x in np.ravel(value) if isinstance(value, np.ndarray) else value:
-        if isinstance(x, (bool, np.bool_)) or not isinstance(
-            x, (int, float, np.integer, np.floating)
-        ):
-            raise InvalidTypeError(f"{name} must hold numbers, got {value!r}")
-
-
-def _count(value: Any, name: str, minimum: int) -> int:
-    """``value`` as an int in ``[minimum, 2**64)``: ints and NumPy integers, not bools."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-        raise InvalidTypeError(f"{name} must be an integer, got {type(value).__name__} {value!r}")
-    v = int(value)
-    if not minimum <= v < 2**64:
-        raise InvalidParameterError(f"{name} must be an integer in [{minimum}, 2**64), got {v}")
-    return v
+            _validate.vector(getattr(self, name), name, None, finite=False)
 
 
 @dataclass(frozen=True)
@@ -207,34 +173,24 @@ def monte_carlo(
     -------
     MonteCarloResult
     """
-    if config is not None and not isinstance(config, Config):
-        raise InvalidTypeError(f"config must be a Config, got {type(config).__name__}")
+    if config is not None:
+        _validate.instance(config, "config", Config, "a Config")
     cfg = default_config() if config is None else config
     exp = cfg.experiment
     validate_experiment(exp)
-    if not isinstance(profile, str):
-        raise InvalidTypeError(
-            f"profile must be a string, got {type(profile).__name__} {profile!r}"
-        )
-    if profile not in PROFILE_ORDER:
-        raise InvalidParameterError(
-            f"profile must be one of {list(PROFILE_ORDER)}, got {profile!r}"
-        )
-    trials = _count(trials, "trials", 1)
-    seed = _count(seed, "seed", 0)
+    _validate.option(profile, "profile", PROFILE_ORDER)
+    trials = _validate.count(trials, "trials", 1)
+    seed = _validate.count(seed, "seed")
     if threads is not None:
-        threads = _count(threads, "threads", 1)
+        threads = _validate.count(threads, "threads", 1)
     if chunk is not None:
-        chunk = _count(chunk, "chunk", 1)
-    if randomization is not None and not isinstance(randomization, Randomization):
-        raise InvalidTypeError(
-            f"randomization must be a Randomization, got {type(randomization).__name__}"
-        )
-    if progress is not None and not callable(progress):
-        raise InvalidTypeError(
-            f"progress must be callable as progress(done, trials), got {type(progress).__name__}"
-        )
-    rnd = Randomization() if randomization is None else randomization
+        chunk = _validate.count(chunk, "chunk", 1)
+    if randomization is None:
+        rnd = Randomization()
+    else:
+        rnd = _validate.instance(randomization, "randomization", Randomization, "a Randomization")
+    if progress is not None:
+        _validate.function(progress, "progress", "callable as progress(done, trials)")
     ref = _reference(cfg, profile)
     controller = cfg.make_controller()
     from .experiments import make_plant

@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import dataclass, fields
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _core
-from .exceptions import InvalidTypeError, ShapeError
+from . import _core, _validate
 
 __all__ = ["SimulationResult", "simulate"]
 
@@ -75,31 +73,6 @@ class SimulationResult:
         return {name: value for name, value in items if value is not None}
 
 
-def _as_reference(value: ArrayLike, name: str) -> Array:
-    """``value`` as a float64 array; non-numeric input raises :class:`InvalidTypeError`.
-
-    The shape is left to the Rust side, which names the argument in its :class:`ShapeError`.
-    """
-    if value is None:
-        raise InvalidTypeError(f"{name} is required: an array of shape (N, 3), got None")
-    if isinstance(value, (str, bytes, bytearray)) or isinstance(value, Mapping):
-        raise InvalidTypeError(
-            f"{name} must be an array of real numbers of shape (N, 3), got {type(value).__name__}"
-        )
-    try:
-        arr = np.asarray(value)
-    except ValueError as exc:  # ragged nested sequences
-        raise ShapeError(f"{name} is not a rectangular array of shape (N, 3): {exc}") from None
-    except TypeError as exc:
-        raise InvalidTypeError(f"{name} must be an array of real numbers: {exc}") from None
-    if arr.dtype.kind not in "iuf":
-        raise InvalidTypeError(
-            f"{name} must contain real numbers (not bool, complex or objects), "
-            f"got dtype {arr.dtype}"
-        )
-    return arr.astype(np.float64, copy=False)
-
-
 def simulate(
     controller: _core.Controller,
     plant: _core.PaperPlant | _core.WheeledPlant,
@@ -152,14 +125,11 @@ def simulate(
     >>> bool(np.all(np.abs(res.pose[-1] - pos[-1]) < 1e-3))
     True
     """
-    if not isinstance(controller, _core.Controller):
-        raise InvalidTypeError(f"controller must be a Controller, got {type(controller).__name__}")
-    if not isinstance(plant, (_core.PaperPlant, _core.WheeledPlant)):
-        raise InvalidTypeError(
-            f"plant must be a PaperPlant or a WheeledPlant, got {type(plant).__name__}"
-        )
-    pos_arr = _as_reference(pos, "pos")
-    zeros = np.zeros_like(pos_arr) if pos_arr.ndim == 2 else pos_arr
+    _validate.instance(controller, "controller", _core.Controller, "a Controller")
+    plants = (_core.PaperPlant, _core.WheeledPlant)
+    _validate.instance(plant, "plant", plants, "a PaperPlant or a WheeledPlant")
+    pos_arr = _validate.rows3(pos, "pos")
+    zeros = np.zeros_like(pos_arr)
     vel = zeros if vel is None else vel
     acc = zeros if acc is None else acc
     out = _core.simulate(controller, plant, pos_arr, vel, acc, q0, anti_windup)
