@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import json
 import math
 import sys
 import time
@@ -23,11 +24,17 @@ from .config import (
     PROFILE_ORDER,
     SENSORS,
     Config,
+    _finite_or_null,
     default_config,
     dump_config,
     load_config,
 )
 from .exceptions import MecanumAdrcError
+from .experiments import PAPER_TABLES, ComparisonResult, run_comparison
+from .labels import AXES, LABELS
+from .metrics import SUMMARY_UNITS
+from .montecarlo import Randomization, run_monte_carlo
+from .plotting import plot_comparison, plot_monte_carlo
 
 __all__ = ["main", "format_tables"]
 
@@ -184,12 +191,9 @@ def _table(title: str, rows: list[tuple[str, list[str]]], header: list[str]) -> 
     return "\n".join([title, head, "-" * len(head)] + [line(n, c) for n, c in rows])
 
 
-def format_tables(result) -> str:
+def format_tables(result: ComparisonResult) -> str:
     """The paper's Tables 2 and 3 (simulated, with the paper's hardware values in brackets) and
     the extra metrics, as text."""
-    from .experiments import AXES, LABELS, PAPER_TABLES
-    from .metrics import SUMMARY_UNITS
-
     kinds = list(result.runs)
     header = [LABELS[k] for k in kinds]
     blocks = []
@@ -240,8 +244,6 @@ def format_tables(result) -> str:
 
 
 def _compare(args: argparse.Namespace) -> int:
-    from .experiments import run_comparison
-
     t0 = time.perf_counter()
     cfg = load_config(args.config) if args.config else default_config()
     cfg = _apply_overrides(cfg, args)
@@ -261,8 +263,6 @@ def _compare(args: argparse.Namespace) -> int:
         if not args.quiet:
             print(f"\nnumbers: {args.json}")
     if args.out is not None:
-        from .plotting import plot_comparison
-
         paths = plot_comparison(result, args.out)
         if not args.quiet:
             print(f"figures: {', '.join(str(p) for p in paths)}")
@@ -272,11 +272,6 @@ def _compare(args: argparse.Namespace) -> int:
 
 
 def _montecarlo(args: argparse.Namespace) -> int:
-    import json
-
-    from .experiments import _finite_or_null
-    from .montecarlo import Randomization, run_monte_carlo
-
     t0 = time.perf_counter()
     cfg = load_config(args.config) if args.config else default_config()
     exp_kw = {k: getattr(args, k) for k in ("plant", "sensors") if getattr(args, k) is not None}
@@ -301,8 +296,6 @@ def _montecarlo(args: argparse.Namespace) -> int:
     summaries = {k: r.summary() for k, r in results.items()}
     if not args.quiet:
         kinds = list(results)
-        from .experiments import LABELS
-
         rows = []
         for col in ("overshoot_pct", "rmse", "max_abs_error", "final_error", "peak_abs_tau"):
             for a in ("x", "y", "theta"):
@@ -332,8 +325,6 @@ def _montecarlo(args: argparse.Namespace) -> int:
         }
         args.json.write_text(json.dumps(doc, indent=2) + "\n")
     if args.out is not None:
-        from .plotting import plot_monte_carlo
-
         path = plot_monte_carlo(results, args.out)
         if not args.quiet:
             print(f"figure: {path}")

@@ -158,6 +158,17 @@ def _plain(v: Any) -> Any:
     return v
 
 
+def _finite_or_null(value: Any) -> Any:
+    """The same nested data with every non-finite float replaced by None (strict JSON)."""
+    if isinstance(value, dict):
+        return {k: _finite_or_null(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_finite_or_null(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
 def default_config() -> Config:
     """The embedded defaults: the paper's robot and gains, dt = 1 ms, the diagonal move."""
     return Config()

@@ -19,16 +19,10 @@ from typing import Any
 
 import numpy as np
 
-from . import _core, metrics, profiles
-from .config import (
-    PLANTS,
-    PROFILE_ORDER,
-    Config,
-    ExperimentConfig,
-    default_config,
-    validate_experiment,
-)
-from .exceptions import InvalidParameterError, InvalidTypeError
+from . import _validate, metrics, profiles
+from ._build import make_plant, make_profile
+from .config import Config, _finite_or_null, default_config, validate_experiment
+from .labels import AXES, LABELS
 from .simulation import SimulationResult, simulate
 
 __all__ = [
@@ -42,7 +36,6 @@ __all__ = [
     "run_comparison",
 ]
 
-AXES = ("x", "y", "theta")
 JSON_SCHEMA = "mecanum-adrc/compare/1"
 
 #: The paper's hardware results (Tables 2 and 3): Mp in %, RMSE in m, m, rad.
@@ -58,85 +51,6 @@ PAPER_TABLES: dict[str, dict[str, dict[str, float]]] = {
         "cubic": {"x": 3.1448e-5, "y": 6.3554e-4, "theta": 0.0630},
     },
 }
-
-#: Display names; the paper calls the cubic time scaling "S-Curve".
-LABELS = {
-    "step": "step",
-    "trapezoid": "trapezoid",
-    "cubic": "S-curve (cubic)",
-    "quintic": "quintic",
-    "jerk_limited": "jerk-limited",
-}
-LABELS.update({f"{k}_shaped": f"{v} +shaping" for k, v in list(LABELS.items())})
-
-
-def make_profile(kind: str, exp: ExperimentConfig) -> profiles.Profile:
-    """The profile ``kind`` for the experiment's move (see :class:`ExperimentConfig`).
-
-    All timed profiles last ``exp.duration``; trapezoid and jerk-limited reach the cubic's peak
-    velocity 1.5 D/T (the jerk-limited one also its peak acceleration 6 D/T^2).
-
-    Raises
-    ------
-    InvalidTypeError
-        ``kind`` is not a string, or ``exp`` not an :class:`ExperimentConfig`.
-    InvalidParameterError
-        ``kind`` is not one of :data:`~mecanum_adrc.config.PROFILE_ORDER`.
-    """
-    if not isinstance(kind, str):
-        raise InvalidTypeError(f"profile kind must be a string, got {type(kind).__name__} {kind!r}")
-    if kind not in PROFILE_ORDER:
-        raise InvalidParameterError(f"unknown profile kind {kind!r}; known: {list(PROFILE_ORDER)}")
-    if not isinstance(exp, ExperimentConfig):
-        raise InvalidTypeError(f"exp must be an ExperimentConfig, got {type(exp).__name__}")
-    t = exp.duration
-    if kind == "step":
-        return profiles.step(exp.start, exp.goal)
-    if kind == "trapezoid":
-        return profiles.trapezoid(
-            exp.start, exp.goal, duration=t, accel_fraction=exp.accel_fraction
-        )
-    if kind in ("cubic", "quintic"):
-        return profiles.make(kind, exp.start, exp.goal, duration=t)
-    if kind == "jerk_limited":
-        delta = np.abs(np.subtract(exp.goal, exp.start))
-        scale = float(delta.max())
-        # Limits on the axis that moves most; the others are synchronized on the same scaling.
-        return profiles.jerk_limited(
-            exp.start,
-            exp.goal,
-            v_max=1.5 * scale / t,
-            a_max=6.0 * scale / t**2,
-            j_max=72.0 * scale / t**3,
-        )
-    raise AssertionError(f"unhandled profile kind {kind!r}")  # pragma: no cover
-
-
-def make_plant(kind: str, config: Config, **options: Any) -> Any:
-    """The plant ``kind`` ("wheeled" or "paper") for the configuration's robot and period;
-    the wheeled plant gets the experiment's sensor set unless ``sensors=`` is given.
-
-    Raises
-    ------
-    InvalidTypeError
-        ``kind`` is not a string, or ``config`` not a :class:`Config`.
-    InvalidParameterError
-        ``kind`` is not one of :data:`~mecanum_adrc.config.PLANTS`.
-    """
-    if not isinstance(kind, str):
-        raise InvalidTypeError(f"plant kind must be a string, got {type(kind).__name__} {kind!r}")
-    if kind not in PLANTS:
-        raise InvalidParameterError(f"unknown plant kind {kind!r}; known: {list(PLANTS)}")
-    if not isinstance(config, Config):
-        raise InvalidTypeError(f"config must be a Config, got {type(config).__name__}")
-    dt = config.controller.dt
-    if kind == "paper":
-        return _core.PaperPlant(config.robot, dt=dt, **options)
-    # kind == "wheeled"
-    if "sensors" not in options:
-        src = config.experiment.sensors
-        options["sensors"] = _core.Sensors.ideal() if src == "ideal" else _core.Sensors(source=src)
-    return _core.WheeledPlant(config.robot, dt=dt, **options)
 
 
 @dataclass(frozen=True)
@@ -194,17 +108,6 @@ class ComparisonResult:
         return json.dumps(self.to_json(), indent=2, allow_nan=False)
 
 
-def _finite_or_null(value: Any) -> Any:
-    """The same nested data with every non-finite float replaced by None (strict JSON)."""
-    if isinstance(value, dict):
-        return {k: _finite_or_null(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_finite_or_null(v) for v in value]
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def _wheel_extra(res: SimulationResult) -> dict[str, float]:
     if res.wheel_voltage is None or res.wheel_current is None or res.wheel_slip is None:
         return {}
@@ -241,8 +144,7 @@ def run_comparison(config: Config | None = None, **plant_options: Any) -> Compar
     D / d rad for theta, with D the translational displacement and d = d1 + d2.
     """
     cfg = default_config() if config is None else config
-    if not isinstance(cfg, Config):
-        raise InvalidTypeError(f"config must be a Config, got {type(cfg).__name__}")
+    _validate.instance(cfg, "config", Config, "a Config")
     exp = cfg.experiment
     validate_experiment(exp)
     dt = cfg.controller.dt

@@ -22,7 +22,9 @@ from typing import Any
 import numpy as np
 
 from . import _core, _validate, metrics, profiles
+from ._build import make_plant, make_profile
 from .config import PROFILE_ORDER, Config, default_config, validate_experiment
+from .labels import AXES
 
 __all__ = [
     "MonteCarloResult",
@@ -31,7 +33,6 @@ __all__ = [
     "run_monte_carlo",
 ]
 
-AXES = ("x", "y", "theta")
 #: Per-trial metric arrays: shape (trials, 3), except the wheel ones, shape (trials,).
 PER_AXIS = ("overshoot_pct", "rmse", "max_abs_error", "final_error", "peak_abs_tau")
 SCALARS = ("peak_wheel_slip", "peak_voltage")
@@ -127,9 +128,7 @@ class MonteCarloResult:
         return stats
 
 
-def _reference(config: Config, kind: str):
-    from .experiments import make_profile
-
+def _reference(config: Config, kind: str) -> profiles.ProfileSample:
     exp = config.experiment
     prof = make_profile(kind, exp)
     t_end = max(exp.duration + exp.settle, prof.duration + exp.settle)
@@ -193,8 +192,6 @@ def monte_carlo(
         _validate.function(progress, "progress", "callable as progress(done, trials)")
     ref = _reference(cfg, profile)
     controller = cfg.make_controller()
-    from .experiments import make_plant
-
     plant = make_plant(exp.plant, cfg)
     scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
     if chunk is None:

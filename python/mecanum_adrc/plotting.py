@@ -6,10 +6,9 @@ Uses matplotlib with the non-interactive Agg backend; every axis is labelled wit
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
 
-if TYPE_CHECKING:  # pragma: no cover
-    from .experiments import ComparisonResult
+from .experiments import ComparisonResult
+from .labels import LABELS
 
 __all__ = ["plot_comparison", "plot_error_history", "plot_monte_carlo", "plot_response"]
 
@@ -70,8 +69,6 @@ def plot_comparison(result: ComparisonResult, out_dir: str | Path) -> list[Path]
     extra profiles), ``error_history_cubic.png`` (Fig. 7, the S-curve run; or of the last profile
     run when the cubic was not run), and ``overview.png`` (x error and force of every profile).
     """
-    from .experiments import LABELS
-
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     plant = result.config.experiment.plant
@@ -114,8 +111,6 @@ def plot_comparison(result: ComparisonResult, out_dir: str | Path) -> list[Path]
 def plot_monte_carlo(results, out_dir: str | Path) -> Path:
     """Distributions of overshoot and RMSE per profile and axis (box plots), from
     :func:`mecanum_adrc.montecarlo.run_monte_carlo`; writes ``montecarlo.png``."""
-    from .experiments import LABELS
-
     plt = _pyplot()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

@@ -14,6 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._validate import fraction, non_negative, positive, timed_signal
 from .._validate import per_axis as _per_axis
 from ..exceptions import InvalidParameterError
+from ..labels import AXES
 
 __all__ = [
     "HELD_ATOL",
@@ -31,11 +32,9 @@ PerAxis = Any  # float for a 1-D signal, FloatArray of shape (m,) for a 2-D one
 #: Displacement ``|goal - start|`` (m or rad) at or below which an axis counts as held.
 HELD_ATOL: float = 1e-9
 
-_AXIS_NAMES = ("x", "y", "theta")
-
 
 def _axis_label(j: int, m: int) -> str:
-    return f"axis {j} ({_AXIS_NAMES[j]})" if m == 3 else f"axis {j}"
+    return f"axis {j} ({AXES[j]})" if m == 3 else f"axis {j}"
 
 
 def _out(r: FloatArray, one_d: bool) -> PerAxis:
