@@ -14,16 +14,22 @@ with nothing in it. Prints a table: medians of 7 runs.
 from __future__ import annotations
 
 import argparse
+import importlib
 import math
 import platform
 import statistics
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
 import mecanum_adrc
 from mecanum_adrc import Controller, Gains, Robot, profiles
-from mecanum_adrc import reference as ref_impl
+
+# The NumPy reference is test-only code: it lives in tests/ and does not ship in the wheel.
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+ref_impl = importlib.import_module("reference")
 
 
 class ScalarADRC:

@@ -1,6 +1,6 @@
 """Property tests: the Rust core agrees with the independent NumPy reference.
 
-``mecanum_adrc.reference`` is written from ``docs/model.md`` alone; these tests drive it and the
+``tests/reference.py`` is written from ``docs/model.md`` alone; these tests drive it and the
 compiled extension with the same random robots, gains, periods, references, disturbances, model
 errors, observers and integrators, and require agreement for every recorded quantity at every
 step.
@@ -36,11 +36,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import reference as ref
 from hypothesis import HealthCheck, assume, event, given, settings
 from hypothesis import strategies as st
 
 import mecanum_adrc as ma
-from mecanum_adrc import reference as ref
 
 RTOL = 1e-9
 

@@ -1,4 +1,4 @@
-"""Tests of the NumPy reference (``mecanum_adrc.reference``) against the mathematics.
+"""Tests of the NumPy reference (``tests/reference.py``) against the mathematics.
 
 Every expected value is derived in the test from the equations of ``docs/model.md`` (or from an
 independent implementation such as ``scipy.signal``), never copied from the reference's output.
@@ -11,12 +11,11 @@ import math
 
 import numpy as np
 import pytest
+import reference as ref
 import scipy.linalg
 import scipy.signal
 from hypothesis import given
 from hypothesis import strategies as st
-
-from mecanum_adrc import reference as ref
 
 
 def finite(lo: float, hi: float) -> st.SearchStrategy[float]:
