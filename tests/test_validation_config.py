@@ -1,0 +1,185 @@
+"""Validation of the public API, table-driven: ``mecanum_adrc.config``.
+
+``from_dict`` (the sections and keys of a parsed TOML document) and ``load_config``.
+
+The case builders, the invalid classes and the check of one case are in ``validation_cases.py``;
+``test_validation_coverage.py`` checks that every public callable has cases.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+
+import pytest
+from validation_cases import (
+    SAME,
+    TYPE,
+    VALUE,
+    Case,
+    Cases,
+    case_ids,
+    check,
+)
+
+from mecanum_adrc import (
+    config,
+)
+
+CASES = Cases()
+
+
+def _load_toml(text: str):
+    fd, path = tempfile.mkstemp(suffix=".toml")
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        return config.load_config(path)
+    finally:
+        os.unlink(path)
+
+
+# config -----------------------------------------------------------------------------------
+CASES.emit(
+    "config.from_dict",
+    "data",
+    config.from_dict,
+    {
+        "None": (None, TYPE),
+        "int": (1, TYPE),
+        "list": ([], TYPE),
+        "str": ("robot", TYPE),
+    },
+)
+CASES.emit(
+    "config.from_dict",
+    ("robot",),
+    lambda v: config.from_dict({"robot": v}),
+    {"section_not_table": (1.0, TYPE), "section_list": ([1.0], TYPE)},
+)
+CASES.emit(
+    "config.from_dict",
+    ("bogus",),
+    lambda v: config.from_dict(v),
+    {
+        "unknown_section": ({"bogus": {}}, VALUE),
+        "unknown_key": ({"robot": {"bogus": 1.0}}, VALUE),
+    },
+)
+_TOML_SKIP = ("bytes", "complex_array", "bool_array", "noncontig", "int_array", "object")
+CASES.scalar(
+    "config.from_dict",
+    "mass",
+    lambda v: config.from_dict({"robot": {"mass": v}}),
+    valid=5.0,
+    domain="positive",
+)
+CASES.vector(
+    "config.from_dict",
+    "friction",
+    lambda v: config.from_dict({"robot": {"friction": v}}),
+    valid=[2, 2, 1],
+    domain="nonneg",
+    skip=_TOML_SKIP,
+)
+CASES.per_axis(
+    "config.from_dict",
+    "cutoff",
+    lambda v: config.from_dict({"gains": {"cutoff": v}}),
+    valid=[10, 20, 30],
+    domain="positive",
+    skip=_TOML_SKIP,
+)
+CASES.scalar(
+    "config.from_dict",
+    "dt",
+    lambda v: config.from_dict({"controller": {"dt": v}, "gains": {"cutoff": 0.5}}),
+    valid=1.0,
+    domain="positive",
+)
+CASES.option(
+    "config.from_dict", "observer", lambda v: config.from_dict({"controller": {"observer": v}})
+)
+CASES.flag(
+    "config.from_dict", "rejection", lambda v: config.from_dict({"controller": {"rejection": v}})
+)
+for _k, _v, _dom in [("duration", 4.0, "positive"), ("settle", 1.0, "nonneg")]:
+    CASES.scalar(
+        "config.from_dict",
+        _k,
+        lambda v, k=_k: config.from_dict({"experiment": {k: v}}),
+        valid=_v,
+        domain=_dom,
+    )
+CASES.scalar(
+    "config.from_dict",
+    "accel_fraction",
+    lambda v: config.from_dict({"experiment": {"accel_fraction": v}}),
+    domain="positive",
+    extra={"above_half": (0.75, VALUE)},
+)
+for _k, _v in [("start", [0, 0, 0]), ("goal", [1, -1, 0])]:
+    CASES.vector(
+        "config.from_dict",
+        _k,
+        lambda v, k=_k: config.from_dict({"experiment": {k: v}}),
+        valid=_v,
+        skip=_TOML_SKIP,
+    )
+CASES.option("config.from_dict", "plant", lambda v: config.from_dict({"experiment": {"plant": v}}))
+CASES.emit(
+    "config.from_dict",
+    "profiles",
+    lambda v: config.from_dict({"experiment": {"profiles": v}}),
+    {
+        "empty": ([], VALUE),
+        "unknown": (["cubic", "bogus"], VALUE),
+        "int": (1, TYPE),
+        "int_item": ([1], TYPE),
+        "str_not_list": ("cubic", TYPE),
+    },
+)
+CASES.extra(
+    "config.from_dict",
+    "goal",
+    lambda v: config.from_dict({"experiment": {"start": [0, 0, 0], "goal": v}}),
+    {"goal_equals_start": ([0, 0, 0], VALUE)},
+)
+
+CASES.emit(
+    "config.load_config",
+    "path",
+    config.load_config,
+    {
+        "None": (None, TYPE),
+        "float": (1.5, TYPE),
+    },
+)
+CASES.extra(
+    "config.load_config",
+    (".toml",),
+    _load_toml,
+    {
+        "invalid_toml": ("robot = [", VALUE),
+        "nul_bytes": ("\x00\x01", VALUE),
+    },
+)
+CASES.emit(
+    "config.load_config",
+    "mass",
+    lambda v: _load_toml(f"[robot]\nmass = {v}\n"),
+    {
+        "nan": ("nan", VALUE),
+        "+inf": ("inf", VALUE),
+        "zero": ("0.0", VALUE),
+        "negative": ("-1.0", VALUE),
+        "str": ("'abc'", TYPE),
+        "bool": ("true", TYPE),
+        "int": ("5", SAME, "5.0"),
+    },
+)
+
+
+@pytest.mark.parametrize("case", CASES, ids=case_ids(CASES))
+def test_invalid_input(case: Case) -> None:
+    check(case)
