@@ -105,6 +105,11 @@ def _tuple3(value: Any, name: str) -> tuple[float, float, float]:
     return (x, y, z)
 
 
+def _array_property(attr: str, doc: str) -> property:
+    """A read-only property: the list ``self.<attr>`` as a new array."""
+    return property(lambda self: np.array(getattr(self, attr)), doc=doc)
+
+
 def _sign(x: float) -> float:
     """sign(x) with sign(0) = 0."""
     if x > 0.0:
@@ -273,10 +278,8 @@ def pseudo_inverse(r: float, d: float) -> np.ndarray:
 
     Parameters
     ----------
-    r : float
-        Wheel radius (m).
-    d : float
-        ``d1 + d2`` (m).
+    r, d : float
+        Wheel radius and ``d1 + d2`` (m).
 
     Returns
     -------
@@ -320,10 +323,8 @@ def wheel_rates(body_twist: Any, r: float, d: float) -> np.ndarray:
     ----------
     body_twist : array_like, shape (3,)
         ``(vx, vy, omega)`` in the body frame (m/s, m/s, rad/s).
-    r : float
-        Wheel radius (m).
-    d : float
-        ``d1 + d2`` (m).
+    r, d : float
+        Wheel radius and ``d1 + d2`` (m).
 
     Returns
     -------
@@ -341,10 +342,8 @@ def body_twist(wheel_rates: Any, r: float, d: float) -> np.ndarray:
     ----------
     wheel_rates : array_like, shape (4,)
         Wheel angular rates (rad/s).
-    r : float
-        Wheel radius (m).
-    d : float
-        ``d1 + d2`` (m).
+    r, d : float
+        Wheel radius and ``d1 + d2`` (m).
 
     Returns
     -------
@@ -367,10 +366,8 @@ def wheel_torques(tau_world: Any, theta: float, r: float, d: float) -> np.ndarra
         Generalized force in the world frame (N, N, N m).
     theta : float
         Heading (rad).
-    r : float
-        Wheel radius (m).
-    d : float
-        ``d1 + d2`` (m).
+    r, d : float
+        Wheel radius and ``d1 + d2`` (m).
 
     Returns
     -------
@@ -392,12 +389,8 @@ def generalized_force(wheel_torques: Any, theta: float, r: float, d: float) -> n
     ----------
     wheel_torques : array_like, shape (4,)
         Wheel torques (N m), order front_left, front_right, rear_left, rear_right.
-    theta : float
-        Heading (rad).
-    r : float
-        Wheel radius (m).
-    d : float
-        ``d1 + d2`` (m).
+    theta, r, d : float
+        Heading (rad), wheel radius and ``d1 + d2`` (m).
 
     Returns
     -------
@@ -490,13 +483,8 @@ class Butterworth:
         self._z1 = [0.0, 0.0, 0.0]
         self._z2 = [0.0, 0.0, 0.0]
 
-    @property
-    def z1(self) -> np.ndarray:
-        return np.array(self._z1)
-
-    @property
-    def z2(self) -> np.ndarray:
-        return np.array(self._z2)
+    z1 = _array_property("_z1", "First state of the transposed direct form II, per axis.")
+    z2 = _array_property("_z2", "Second state of the transposed direct form II, per axis.")
 
     def _step_list(self, u: Sequence[float]) -> list[float]:
         out = [0.0, 0.0, 0.0]
@@ -758,30 +746,16 @@ class ReferenceController:
         self._tau_prev = [0.0, 0.0, 0.0]
         self._gamma_hat = [0.0, 0.0, 0.0]
 
-    @property
-    def x1_hat(self) -> np.ndarray:
-        return np.array(self._x1)
-
-    @property
-    def x2_hat(self) -> np.ndarray:
-        return np.array(self._x2)
-
-    @property
-    def disturbance(self) -> np.ndarray:
-        return np.array(self._gamma_hat)
-
-    @property
-    def observer_input(self) -> np.ndarray:
-        return np.array(self._s_prev)
+    x1_hat = _array_property("_x1", "Position estimate (m, m, rad).")
+    x2_hat = _array_property("_x2", "Velocity estimate (m/s, m/s, rad/s).")
+    disturbance = _array_property("_gamma_hat", "Disturbance estimate M C3 LPF(s) (N, N, N m).")
+    observer_input = _array_property("_s_prev", "Sign term s_k fed to the filter, in [-1, 1].")
 
     def _advance_explicit(self, i: int, y: float) -> tuple[float, float]:
         """Forward-Euler observer update of axis i (section 4.1); returns (e_k, s_k)."""
         dt = self.dt
-        x1_old = self._x1[i]
-        x2_old = self._x2[i]
-        e_prev = self._e_prev[i]
-        s_prev = self._s_prev[i]
-        tau_prev = self._tau_prev[i]
+        x1_old, x2_old = self._x1[i], self._x2[i]
+        e_prev, s_prev, tau_prev = self._e_prev[i], self._s_prev[i], self._tau_prev[i]
         # Both right-hand sides use the old xh2.
         self._x1[i] = x1_old + dt * (x2_old + self._c1[i] * e_prev)
         self._x2[i] = x2_old + dt * (

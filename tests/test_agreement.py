@@ -39,6 +39,7 @@ import numpy as np
 import reference as ref
 from hypothesis import HealthCheck, assume, event, given, settings
 from hypothesis import strategies as st
+from strategies import finite, robots
 
 import mecanum_adrc as ma
 
@@ -150,25 +151,9 @@ def assert_agree(
 # ------------------------------------------------------------------------------------------
 
 
-def finite(lo: float, hi: float) -> st.SearchStrategy[float]:
-    return st.floats(lo, hi, allow_nan=False, allow_infinity=False)
-
-
 def triple(lo: float, hi: float) -> st.SearchStrategy[tuple[float, float, float]]:
     return st.tuples(finite(lo, hi), finite(lo, hi), finite(lo, hi))
 
-
-robots = st.fixed_dictionaries(
-    {
-        "mass": finite(1.0, 50.0),
-        "wheel_radius": finite(0.02, 0.2),
-        "d1": finite(0.05, 0.5),
-        "d2": finite(0.05, 0.5),
-        "platform_inertia": finite(0.01, 5.0),
-        "wheel_inertia": finite(1e-6, 1e-3),
-        "friction": st.tuples(finite(0.0, 10.0), finite(0.0, 10.0), finite(0.0, 1.0)),
-    }
-)
 
 dts = finite(2e-4, 5e-3)
 observers = st.sampled_from(["implicit", "explicit"])

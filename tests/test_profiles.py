@@ -992,31 +992,13 @@ def test_error_classes_are_value_errors():
 # The package's public names (the former single module's, all still importable from here)
 # --------------------------------------------------------------------------------------------
 
-#: ``__all__`` of ``mecanum_adrc.profiles`` before it became a package.
-PUBLIC_NAMES = [
-    "ScalingSample",
-    "ProfileSample",
-    "TimeScaling",
-    "StepScaling",
-    "TrapezoidalScaling",
-    "CubicScaling",
-    "QuinticScaling",
-    "JerkLimitedScaling",
-    "CallableScaling",
-    "JerkLimitedTimes",
-    "jerk_limited_times",
-    "jerk_limited_trajectory",
-    "Profile",
-    "step",
-    "trapezoid",
-    "cubic",
-    "quintic",
-    "jerk_limited",
-    "from_scaling",
-    "make",
-    "grid",
-    "PROFILES",
-]
+#: ``__all__`` of ``mecanum_adrc.profiles`` before it became a package, in its order.
+PUBLIC_NAMES = """
+    ScalingSample ProfileSample TimeScaling StepScaling TrapezoidalScaling CubicScaling
+    QuinticScaling JerkLimitedScaling CallableScaling JerkLimitedTimes jerk_limited_times
+    jerk_limited_trajectory Profile step trapezoid cubic quintic jerk_limited from_scaling make
+    grid PROFILES
+""".split()
 #: Other names of the former module's ``dir()`` that users could import (its exceptions).
 OTHER_NAMES = ["InvalidParameterError", "InvalidTypeError", "ShapeError"]
 

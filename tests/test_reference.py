@@ -16,11 +16,7 @@ import scipy.linalg
 import scipy.signal
 from hypothesis import given
 from hypothesis import strategies as st
-
-
-def finite(lo: float, hi: float) -> st.SearchStrategy[float]:
-    return st.floats(lo, hi, allow_nan=False, allow_infinity=False)
-
+from strategies import finite, robots
 
 radii = finite(0.02, 0.2)
 half_sums = finite(0.05, 1.0)
@@ -267,17 +263,6 @@ def test_disturbance_kinds() -> None:
 # Section 4.1: observer update rules
 # ------------------------------------------------------------------------------------------
 
-robots = st.fixed_dictionaries(
-    {
-        "mass": finite(1.0, 50.0),
-        "wheel_radius": finite(0.02, 0.2),
-        "d1": finite(0.05, 0.5),
-        "d2": finite(0.05, 0.5),
-        "platform_inertia": finite(0.01, 5.0),
-        "wheel_inertia": finite(1e-6, 1e-3),
-        "friction": st.tuples(finite(0.0, 10.0), finite(0.0, 10.0), finite(0.0, 1.0)),
-    }
-)
 gain_sets = st.fixed_dictionaries(
     {
         "c1": st.tuples(*[finite(50.0, 500.0)] * 3),

@@ -2,8 +2,7 @@
 
 ``from_dict`` (the sections and keys of a parsed TOML document) and ``load_config``.
 
-The case builders, the invalid classes and the check of one case are in ``validation_cases.py``;
-``test_validation_coverage.py`` checks that every public callable has cases.
+Builders and checks: ``validation_cases.py``; completeness: ``test_validation_coverage.py``.
 """
 
 from __future__ import annotations
@@ -12,19 +11,9 @@ import os
 import tempfile
 
 import pytest
-from validation_cases import (
-    SAME,
-    TYPE,
-    VALUE,
-    Case,
-    Cases,
-    case_ids,
-    check,
-)
+from validation_cases import SAME, TYPE, VALUE, Case, Cases, case_ids, check
 
-from mecanum_adrc import (
-    config,
-)
+from mecanum_adrc import config
 
 CASES = Cases()
 

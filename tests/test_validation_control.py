@@ -2,8 +2,7 @@
 
 Robot, Gains, Controller (its methods, snapshots and restores), Kinematics, Butterworth.
 
-The case builders, the invalid classes and the check of one case are in ``validation_cases.py``;
-``test_validation_coverage.py`` checks that every public callable has cases.
+Builders and checks: ``validation_cases.py``; completeness: ``test_validation_coverage.py``.
 """
 
 from __future__ import annotations
@@ -13,27 +12,9 @@ from typing import Any
 
 import numpy as np
 import pytest
-from validation_cases import (
-    HOLD,
-    INF,
-    NAN,
-    SAME,
-    SHAPE,
-    TYPE,
-    VALUE,
-    Case,
-    Cases,
-    case_ids,
-    check,
-)
+from validation_cases import HOLD, INF, NAN, SAME, SHAPE, TYPE, VALUE, Case, Cases, case_ids, check
 
-from mecanum_adrc import (
-    Butterworth,
-    Controller,
-    Gains,
-    Kinematics,
-    Robot,
-)
+from mecanum_adrc import Butterworth, Controller, Gains, Kinematics, Robot
 
 CASES = Cases()
 
@@ -172,15 +153,9 @@ BATCH_ROWS = np.tile(POS, (6, 1))
 
 
 # Robot ------------------------------------------------------------------------------------
-for _k, _dom in [
-    ("mass", "positive"),
-    ("wheel_radius", "positive"),
-    ("d1", "nonneg"),
-    ("d2", "nonneg"),
-    ("platform_inertia", "positive"),
-    ("wheel_inertia", "positive"),
-]:
-    CASES.scalar("Robot", _k, lambda v, k=_k: Robot(**{k: v}), valid=1.0, domain=_dom)
+_ROBOT = {"mass": "positive", "wheel_radius": "positive", "d1": "nonneg", "d2": "nonneg"}
+_ROBOT.update(platform_inertia="positive", wheel_inertia="positive")
+CASES.keywords("scalar", "Robot", Robot, {k: (1.0, dom) for k, dom in _ROBOT.items()})
 CASES.vector("Robot", "friction", lambda v: Robot(friction=v), valid=[2, 2, 1], domain="nonneg")
 CASES.extra("Robot", "d1", lambda v: Robot(d1=v, d2=0.0), {"d1_plus_d2_zero": (0.0, VALUE)})
 
@@ -193,8 +168,7 @@ _GAIN_VALID = {
     "k1": ([25, 25, 25], "nonneg"),
     "k2": ([10, 10, 10], "nonneg"),
 }
-for _k, (_v, _dom) in _GAIN_VALID.items():
-    CASES.per_axis("Gains", _k, lambda v, k=_k: Gains(**{k: v}), valid=_v, domain=_dom)
+CASES.keywords("per_axis", "Gains", Gains, _GAIN_VALID)
 CASES.per_axis(
     "Gains.from_bandwidth",
     "wn",
@@ -210,15 +184,8 @@ CASES.per_axis(
     valid=[1, 2, 1],
     domain="nonneg",
 )
-for _k, (_v, _dom) in _GAIN_VALID.items():
-    if _k in ("c1", "cutoff"):
-        CASES.per_axis(
-            "Gains.from_bandwidth",
-            _k,
-            lambda v, k=_k: Gains.from_bandwidth(**{k: v}),
-            valid=_v,
-            domain=_dom,
-        )
+_BANDWIDTH = {k: _GAIN_VALID[k] for k in ("c1", "cutoff")}
+CASES.keywords("per_axis", "Gains.from_bandwidth", Gains.from_bandwidth, _BANDWIDTH)
 
 # Controller -------------------------------------------------------------------------------
 CASES.instance("Controller", "robot", lambda v: Controller(v), wrong=Gains())
@@ -234,30 +201,28 @@ CASES.extra(
 CASES.option("Controller", "observer", lambda v: Controller(observer=v))
 CASES.flag("Controller", "rejection", lambda v: Controller(rejection=v))
 CASES.flag("Controller", "strict", lambda v: Controller(strict=v))
-CASES.scalar(
-    "Controller",
-    "dt_min",
-    lambda v: Controller(None, G05, 2.0, dt_min=v),
-    valid=1.0,
-    domain="positive",
-    extra={"above_dt": (3.0, VALUE)},
-)
-CASES.scalar(
-    "Controller",
-    "dt_max",
-    lambda v: Controller(None, G05, 1.0, dt_max=v),
-    valid=2.0,
-    domain="positive",
-    extra={"below_dt": (0.5, VALUE), "above_nyquist": (7.0, VALUE)},
-)
-CASES.scalar(
-    "Controller",
-    "innovation_gate",
-    lambda v: Controller(innovation_gate=v),
-    valid=1.0,
-    domain="positive",
-    skip=("+inf",),
-)
+# the fault policy: the same checks in the constructor and in set_policy
+_POLICY = {  # callable -> (build at a period dt, build with the default period, extra cases)
+    "Controller": (
+        lambda dt, **kw: Controller(None, G05, dt, **kw),
+        lambda **kw: Controller(**kw),
+        {"above_nyquist": (7.0, VALUE)},
+    ),
+    "Controller.set_policy": (
+        lambda dt, **kw: _policy({"gains": G05, "dt": dt}, **kw),
+        lambda **kw: _after("set_policy", **kw),
+        {},
+    ),
+}
+for _cid, (_at, _default, _dt_max_extra) in _POLICY.items():
+    _above = {"above_dt": (3.0, VALUE)}
+    _below = {"below_dt": (0.5, VALUE), **_dt_max_extra}
+    _dt_min = partial(_at, 2.0)
+    _dt_max = partial(_at, 1.0)
+    CASES.keywords("scalar", _cid, _dt_min, {"dt_min": (1.0, "positive")}, extra=_above)
+    CASES.keywords("scalar", _cid, _dt_max, {"dt_max": (2.0, "positive")}, extra=_below)
+    _gate = {"innovation_gate": (1.0, "positive")}
+    CASES.keywords("scalar", _cid, _default, _gate, skip=("+inf",))
 
 # Controller.step: y is a measurement (faults are held), the reference must be valid
 CASES.vector(
@@ -389,30 +354,6 @@ CASES.extra(
     {"above_nyquist_at_dt_max": (3000.0, VALUE)},
 )
 CASES.flag("Controller.set_policy", "strict", lambda v: _after("set_policy", strict=v))
-CASES.scalar(
-    "Controller.set_policy",
-    "dt_min",
-    lambda v: _policy({"gains": G05, "dt": 2.0}, dt_min=v),
-    valid=1.0,
-    domain="positive",
-    extra={"above_dt": (3.0, VALUE)},
-)
-CASES.scalar(
-    "Controller.set_policy",
-    "dt_max",
-    lambda v: _policy({"gains": G05, "dt": 1.0}, dt_max=v),
-    valid=2.0,
-    domain="positive",
-    extra={"below_dt": (0.5, VALUE)},
-)
-CASES.scalar(
-    "Controller.set_policy",
-    "innovation_gate",
-    lambda v: _after("set_policy", innovation_gate=v),
-    valid=1.0,
-    domain="positive",
-    skip=("+inf",),
-)
 
 # Controller.restore, Controller.from_state
 _STATE_TABLE: dict[str, tuple] = {

@@ -1,30 +1,15 @@
 """Validation of the public API, table-driven: ``mecanum_adrc.metrics``.
 
-The case builders, the invalid classes and the check of one case are in ``validation_cases.py``;
-``test_validation_coverage.py`` checks that every public callable has cases.
+Builders and checks: ``validation_cases.py``; completeness: ``test_validation_coverage.py``.
 """
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-from validation_cases import (
-    INF,
-    NAN,
-    SAME,
-    SHAPE,
-    TYPE,
-    VALUE,
-    Case,
-    Cases,
-    case_ids,
-    check,
-    vector_table,
-)
+from validation_cases import SHAPE, VALUE, Case, Cases, case_ids, check
 
-from mecanum_adrc import (
-    metrics,
-)
+from mecanum_adrc import metrics
 
 CASES = Cases()
 
@@ -43,37 +28,6 @@ M_SCALE = 10.0
 # metrics ----------------------------------------------------------------------------------
 
 
-def _time_table():
-    t = M_T
-    big = np.zeros(2 * t.size)
-    big[::2] = t
-    return {
-        "nan_element": (np.r_[t[:-1], NAN], VALUE),
-        "+inf_element": (np.r_[t[:-1], INF], VALUE),
-        "-inf_element": (np.r_[-INF, t[1:]], VALUE),
-        "decreasing": (t[::-1].copy(), VALUE),
-        "repeated": (np.r_[t[:1], t[:-1]], VALUE),
-        "2d": (t[None, :].copy(), SHAPE),
-        "wrong_length": (t[:-1].copy(), SHAPE),
-        "str": ("abc", TYPE),
-        "complex_array": (t + 1j, TYPE),
-        "object": (object(), TYPE),
-        "dict": ({"t": 1.0}, TYPE),
-        "None": (None, TYPE),
-        "bool_array": (t > 3, TYPE),
-        "noncontig": (big[::2], SAME, t.copy()),
-        "int_array": (t.astype(np.int64), SAME, t.copy()),
-    }
-
-
-def _setpoint(cid, arg, build, valid):
-    """start/goal of the metrics: a scalar or one value per axis."""
-    t = vector_table(valid, "finite", True)
-    t["bool"] = (True, TYPE)
-    t["scalar_nan"] = (NAN, VALUE)
-    CASES.emit(cid, arg, build, t)
-
-
 _M_SIG = {
     "overshoot": lambda t=M_T, y=M_Q, s=M_START, g=M_GOAL, **k: metrics.overshoot(
         t, y, s, g, **{"scale": M_SCALE, **k}
@@ -85,10 +39,10 @@ _M_SIG = {
     ),
 }
 for _name, _fn in _M_SIG.items():
-    CASES.emit(f"metrics.{_name}", "t", lambda v, f=_fn: f(t=v), _time_table())
+    CASES.times(f"metrics.{_name}", "t", lambda v, f=_fn: f(t=v), valid=M_T)
     CASES.signal(f"metrics.{_name}", "y", lambda v, f=_fn: f(y=v), valid=M_Q)
-    _setpoint(f"metrics.{_name}", "start", lambda v, f=_fn: f(s=v), M_START)
-    _setpoint(f"metrics.{_name}", "goal", lambda v, f=_fn: f(g=v), M_GOAL)
+    CASES.setpoint(f"metrics.{_name}", "start", lambda v, f=_fn: f(s=v), valid=M_START)
+    CASES.setpoint(f"metrics.{_name}", "goal", lambda v, f=_fn: f(g=v), valid=M_GOAL)
     CASES.scalar(f"metrics.{_name}", "atol", lambda v, f=_fn: f(atol=v), valid=0.0, domain="nonneg")
 for _name in ("overshoot", "settling_time"):
     # entries of moving axes (x, y) are ignored and may be anything: invalid ones on theta
@@ -132,21 +86,22 @@ for _name in ("rmse", "max_abs_error"):
         valid=M_REF,
         extra={"fewer_columns": (M_REF[:, :2].copy(), SHAPE)},
     )
-CASES.emit(
+CASES.times(
     "metrics.rmse",
     "t",
     lambda v: metrics.rmse(M_Q, M_REF, t=v),
-    {k: v for k, v in _time_table().items() if k != "None"},
-)  # t=None: sample RMSE
+    valid=M_T,
+    skip=("None",),  # t=None: the sample RMSE
+)
 for _name in ("iae", "ise", "itae"):
     _fn = getattr(metrics, _name)
-    CASES.emit(f"metrics.{_name}", "t", lambda v, f=_fn: f(v, M_E), _time_table())
+    CASES.times(f"metrics.{_name}", "t", lambda v, f=_fn: f(v, M_E), valid=M_T)
     CASES.signal(f"metrics.{_name}", "e", lambda v, f=_fn: f(M_T, v), valid=M_E)
-CASES.emit(
+CASES.times(
     "metrics.steady_state_error",
     "t",
     lambda v: metrics.steady_state_error(v, M_Q, M_GOAL),
-    _time_table(),
+    valid=M_T,
 )
 CASES.signal(
     "metrics.steady_state_error",
@@ -154,9 +109,13 @@ CASES.signal(
     lambda v: metrics.steady_state_error(M_T, v, M_GOAL),
     valid=M_Q,
 )
-_setpoint(
-    "metrics.steady_state_error", "goal", lambda v: metrics.steady_state_error(M_T, M_Q, v), M_GOAL
+CASES.setpoint(
+    "metrics.steady_state_error",
+    "goal",
+    lambda v: metrics.steady_state_error(M_T, M_Q, v),
+    valid=M_GOAL,
 )
+
 CASES.scalar(
     "metrics.steady_state_error",
     "window",
@@ -173,13 +132,10 @@ CASES.signal(
     skip=("wrong_length",),
     extra={"scalar": (1.0, SHAPE), "empty": (np.zeros(0), SHAPE)},
 )
-CASES.emit("metrics.control_energy", "t", lambda v: metrics.control_energy(v, M_TAU), _time_table())
+CASES.times("metrics.control_energy", "t", lambda v: metrics.control_energy(v, M_TAU), valid=M_T)
 CASES.signal("metrics.control_energy", "tau", lambda v: metrics.control_energy(M_T, v), valid=M_TAU)
-CASES.emit(
-    "metrics.mechanical_work",
-    "t",
-    lambda v: metrics.mechanical_work(v, M_TAU, M_QDOT),
-    _time_table(),
+CASES.times(
+    "metrics.mechanical_work", "t", lambda v: metrics.mechanical_work(v, M_TAU, M_QDOT), valid=M_T
 )
 CASES.signal(
     "metrics.mechanical_work", "tau", lambda v: metrics.mechanical_work(M_T, v, M_QDOT), valid=M_TAU
@@ -198,7 +154,7 @@ CASES.flag(
 )
 for _name in ("jerk", "peak_jerk"):
     _fn = getattr(metrics, _name)
-    CASES.emit(f"metrics.{_name}", "t", lambda v, f=_fn: f(v, M_Q), _time_table())
+    CASES.times(f"metrics.{_name}", "t", lambda v, f=_fn: f(v, M_Q), valid=M_T)
     CASES.signal(f"metrics.{_name}", "q", lambda v, f=_fn: f(M_T, v), valid=M_Q)
     CASES.extra(
         f"metrics.{_name}",
@@ -206,12 +162,20 @@ for _name in ("jerk", "peak_jerk"):
         lambda v, f=_fn: f(v, M_Q[:3]),
         {"three_samples": (M_T[:3].copy(), SHAPE)},
     )
-_setpoint(
-    "metrics.held_axis_scale", "start", lambda v: metrics.held_axis_scale(v, M_GOAL, 1.0), M_START
+CASES.setpoint(
+    "metrics.held_axis_scale",
+    "start",
+    lambda v: metrics.held_axis_scale(v, M_GOAL, 1.0),
+    valid=M_START,
 )
-_setpoint(
-    "metrics.held_axis_scale", "goal", lambda v: metrics.held_axis_scale(M_START, v, 1.0), M_GOAL
+
+CASES.setpoint(
+    "metrics.held_axis_scale",
+    "goal",
+    lambda v: metrics.held_axis_scale(M_START, v, 1.0),
+    valid=M_GOAL,
 )
+
 CASES.scalar(
     "metrics.held_axis_scale",
     "lever_arm",
@@ -233,7 +197,7 @@ def _summary(t=M_T, q=M_Q, ref=M_REF, start=M_START, goal=M_GOAL, **kw):
     return metrics.summary(t, q, ref, start, goal, **kw)
 
 
-CASES.emit("metrics.summary", "t", lambda v: _summary(t=v), _time_table())
+CASES.times("metrics.summary", "t", lambda v: _summary(t=v), valid=M_T)
 CASES.signal("metrics.summary", "q", lambda v: _summary(q=v), valid=M_Q)
 CASES.signal(
     "metrics.summary",
@@ -242,8 +206,8 @@ CASES.signal(
     valid=M_REF,
     extra={"fewer_columns": (M_REF[:, :2].copy(), SHAPE)},
 )
-_setpoint("metrics.summary", "start", lambda v: _summary(start=v), M_START)
-_setpoint("metrics.summary", "goal", lambda v: _summary(goal=v), M_GOAL)
+CASES.setpoint("metrics.summary", "start", lambda v: _summary(start=v), valid=M_START)
+CASES.setpoint("metrics.summary", "goal", lambda v: _summary(goal=v), valid=M_GOAL)
 CASES.signal(
     "metrics.summary",
     "tau",

@@ -2,20 +2,13 @@
 
 Disturbance, PaperPlant, Motor, Contact, Sensors, Multipliers, WheeledPlant and their methods.
 
-The case builders, the invalid classes and the check of one case are in ``validation_cases.py``;
-``test_validation_coverage.py`` checks that every public callable has cases.
+Builders and checks: ``validation_cases.py``; completeness: ``test_validation_coverage.py``.
 """
 
 from __future__ import annotations
 
 import pytest
-from validation_cases import (
-    VALUE,
-    Case,
-    Cases,
-    case_ids,
-    check,
-)
+from validation_cases import VALUE, Case, Cases, case_ids, check
 
 from mecanum_adrc import (
     Contact,
@@ -115,38 +108,32 @@ CASES.vector(
 )
 
 # Motor, Contact, Sensors, Multipliers -----------------------------------------------------
-for _k, _v, _dom in [
-    ("resistance", 2.0, "positive"),
-    ("torque_constant", 1.0, "positive"),
-    ("back_emf_constant", 1.0, "positive"),
-    ("gear_ratio", 47.0, "positive"),
-    ("efficiency", 1.0, "positive"),
-    ("coulomb_friction", 0.0, "nonneg"),
-    ("viscous_friction", 0.0, "nonneg"),
-    ("rotor_inertia", 0.0, "nonneg"),
-    ("friction_smoothing", 1.0, "positive"),
-]:
-    CASES.scalar("Motor", _k, lambda v, k=_k: Motor(**{k: v}), valid=_v, domain=_dom)
+_MOTOR_ARGS = {
+    "resistance": (2.0, "positive"),
+    "torque_constant": (1.0, "positive"),
+    "back_emf_constant": (1.0, "positive"),
+    "gear_ratio": (47.0, "positive"),
+    "efficiency": (1.0, "positive"),
+    "coulomb_friction": (0.0, "nonneg"),
+    "viscous_friction": (0.0, "nonneg"),
+    "rotor_inertia": (0.0, "nonneg"),
+    "friction_smoothing": (1.0, "positive"),
+}
+CASES.keywords("scalar", "Motor", Motor, _MOTOR_ARGS)
 CASES.extra("Motor", "efficiency", lambda v: Motor(efficiency=v), {"above_one": (1.5, VALUE)})
-for _k, _v, _dom in [
-    ("voltage", 12.0, "positive"),
-    ("no_load_speed", 23.0, "positive"),
-    ("no_load_current", None, "positive"),
-    ("stall_current", 5.0, "positive"),
-    ("stall_torque", 2.0, "positive"),
-    ("gear_ratio", 47.0, "positive"),
-    ("efficiency", 1.0, "positive"),
-    ("viscous_fraction", 1.0, "nonneg"),
-    ("rotor_inertia", 0.0, "nonneg"),
-    ("friction_smoothing", 1.0, "positive"),
-]:
-    CASES.scalar(
-        "Motor.from_datasheet",
-        _k,
-        lambda v, k=_k: Motor.from_datasheet(**{k: v}),
-        valid=_v,
-        domain=_dom,
-    )
+_DATASHEET = {
+    "voltage": (12.0, "positive"),
+    "no_load_speed": (23.0, "positive"),
+    "no_load_current": (None, "positive"),
+    "stall_current": (5.0, "positive"),
+    "stall_torque": (2.0, "positive"),
+    "gear_ratio": (47.0, "positive"),
+    "efficiency": (1.0, "positive"),
+    "viscous_fraction": (1.0, "nonneg"),
+    "rotor_inertia": (0.0, "nonneg"),
+    "friction_smoothing": (1.0, "positive"),
+}
+CASES.keywords("scalar", "Motor.from_datasheet", Motor.from_datasheet, _DATASHEET)
 CASES.extra(
     "Motor.from_datasheet",
     "viscous_fraction",
@@ -174,44 +161,19 @@ CASES.scalar(
     valid=3.0,
     required=True,
 )
-for _k, _v, _dom in [
-    ("friction", 1.0, "positive"),
-    ("slip_velocity", 1.0, "positive"),
-    ("roller_damping", 0.0, "nonneg"),
-    ("gravity", 10.0, "positive"),
-]:
-    CASES.scalar("Contact", _k, lambda v, k=_k: Contact(**{k: v}), valid=_v, domain=_dom)
+_CONTACT = {"friction": (1.0, "positive"), "slip_velocity": (1.0, "positive")}
+_CONTACT.update(roller_damping=(0.0, "nonneg"), gravity=(10.0, "positive"))
+CASES.keywords("scalar", "Contact", Contact, _CONTACT)
 CASES.option("Sensors", "source", lambda v: Sensors(source=v), required=True)
-for _k, _v, _dom in [
-    ("tracker_noise", 0.0, "nonneg"),
-    ("imu_noise", 0.0, "nonneg"),
-    ("imu_bias", 1.0, "finite"),
-]:
-    CASES.scalar("Sensors", _k, lambda v, k=_k: Sensors(**{k: v}), valid=_v, domain=_dom)
+_SENSORS = {"tracker_noise": (0.0, "nonneg"), "imu_noise": (0.0, "nonneg")}
+CASES.keywords("scalar", "Sensors", Sensors, {**_SENSORS, "imu_bias": (1.0, "finite")})
 CASES.count("Sensors", "encoder_counts", lambda v: Sensors(encoder_counts=v), valid=1000, minimum=1)
 CASES.count("Sensors", "speed_window", lambda v: Sensors(speed_window=v), valid=5, minimum=1)
 CASES.count("Sensors", "delay", lambda v: Sensors(delay=v), valid=2, minimum=0)
-for _k in (
-    "mass",
-    "yaw_inertia",
-    "wheel_inertia",
-    "rotor_inertia",
-    "contact_friction",
-    "roller_damping",
-    "resistance",
-    "torque_constant",
-    "back_emf_constant",
-    "motor_friction",
-    "efficiency",
-):
-    CASES.scalar(
-        "Multipliers",
-        _k,
-        lambda v, k=_k: Multipliers(**{k: v}),
-        valid=1.0,
-        domain="positive",
-        required=True,
-    )
+_FACTORS = """mass yaw_inertia wheel_inertia rotor_inertia contact_friction roller_damping
+    resistance torque_constant back_emf_constant motor_friction efficiency""".split()
+_MULTIPLIERS = {k: (1.0, "positive") for k in _FACTORS}
+CASES.keywords("scalar", "Multipliers", Multipliers, _MULTIPLIERS, required=True)
 
 # WheeledPlant and its methods -------------------------------------------------------------
 CASES.instance("WheeledPlant", "robot", lambda v: WheeledPlant(v), wrong=Gains())

@@ -2,29 +2,16 @@
 
 The profile factories, Profile, the time scalings and the jerk-limited solver.
 
-The case builders, the invalid classes and the check of one case are in ``validation_cases.py``;
-``test_validation_coverage.py`` checks that every public callable has cases.
+Builders and checks: ``validation_cases.py``; completeness: ``test_validation_coverage.py``.
 """
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-from validation_cases import (
-    NAN,
-    SAME,
-    TYPE,
-    VALUE,
-    Case,
-    Cases,
-    case_ids,
-    check,
-)
+from validation_cases import NAN, SAME, TYPE, VALUE, Case, Cases, case_ids, check
 
-from mecanum_adrc import (
-    Robot,
-    profiles,
-)
+from mecanum_adrc import Robot, profiles
 
 CASES = Cases()
 

@@ -3,8 +3,7 @@
 ``simulate``, ``montecarlo.monte_carlo`` and ``Randomization``, ``experiments.make_plant`` and
 ``make_profile``.
 
-The case builders, the invalid classes and the check of one case are in ``validation_cases.py``;
-``test_validation_coverage.py`` checks that every public callable has cases.
+Builders and checks: ``validation_cases.py``; completeness: ``test_validation_coverage.py``.
 """
 
 from __future__ import annotations
@@ -14,29 +13,12 @@ from typing import Any
 
 import numpy as np
 import pytest
-from validation_cases import (
-    NAN,
-    SHAPE,
-    TYPE,
-    VALUE,
-    Case,
-    Cases,
-    case_ids,
-    check,
-)
+from validation_cases import NAN, SHAPE, TYPE, VALUE, Case, Cases, case_ids, check
 
-import mecanum_adrc
-from mecanum_adrc import (
-    Controller,
-    Disturbance,
-    PaperPlant,
-    Robot,
-    Sensors,
-    WheeledPlant,
-    config,
-    experiments,
-    montecarlo,
-)
+from mecanum_adrc import Controller, Disturbance, PaperPlant, Robot, Sensors, WheeledPlant, simulate
+from mecanum_adrc.config import default_config
+from mecanum_adrc.experiments import make_plant, make_profile
+from mecanum_adrc.montecarlo import Randomization, monte_carlo
 
 CASES = Cases()
 
@@ -46,7 +28,7 @@ SIM_POS[5:] = [1.0, -1.0, 0.0]
 SIM_ZERO = np.zeros((SIM_N, 3))
 
 
-_MC_BASE = config.default_config()
+_MC_BASE = default_config()
 MC_CFG = dataclasses.replace(
     _MC_BASE, experiment=dataclasses.replace(_MC_BASE.experiment, duration=0.1, settle=0.02)
 )
@@ -56,7 +38,7 @@ def _mc(**kw):
     args: dict[str, Any] = {"profile": "cubic", "trials": 2, "seed": 0, "threads": 1}
     args.update(kw)
     cfg = args.pop("config", MC_CFG)
-    return montecarlo.monte_carlo(cfg, **args)
+    return monte_carlo(cfg, **args)
 
 
 # simulate ---------------------------------------------------------------------------------
@@ -65,20 +47,20 @@ def _mc(**kw):
 def _sim(controller=None, plant=None, pos=SIM_POS, vel=None, acc=None, q0=None):
     c = Controller() if controller is None else controller
     p = PaperPlant() if plant is None else plant
-    return mecanum_adrc.simulate(c, p, pos, vel, acc, q0=q0)
+    return simulate(c, p, pos, vel, acc, q0=q0)
 
 
 CASES.instance(
     "simulate",
     "controller",
-    lambda v: mecanum_adrc.simulate(v, PaperPlant(), SIM_POS),
+    lambda v: simulate(v, PaperPlant(), SIM_POS),
     wrong=Robot(),
     required=True,
 )
 CASES.instance(
     "simulate",
     "plant",
-    lambda v: mecanum_adrc.simulate(Controller(), v, SIM_POS),
+    lambda v: simulate(Controller(), v, SIM_POS),
     wrong=Disturbance.none(),
     required=True,
 )
@@ -144,7 +126,7 @@ for _k in ("mass", "inertia", "friction"):
     CASES.scalar(
         "montecarlo.Randomization",
         _k,
-        lambda v, k=_k: _mc(randomization=montecarlo.Randomization(**{k: v})),
+        lambda v, k=_k: _mc(randomization=Randomization(**{k: v})),
         valid=0.0,
         domain="nonneg",
         extra={"one": (1.0, VALUE)},
@@ -153,7 +135,7 @@ for _k in ("disturbance", "noise"):
     CASES.emit(
         "montecarlo.Randomization",
         _k,
-        lambda v, k=_k: _mc(randomization=montecarlo.Randomization(**{k: v})),
+        lambda v, k=_k: _mc(randomization=Randomization(**{k: v})),
         {
             "nan_element": ((NAN, 0.0, 0.0), VALUE),
             "length2": ((1.0, 1.0), SHAPE),
@@ -162,15 +144,12 @@ for _k in ("disturbance", "noise"):
         },
     )
 CASES.option(
-    "experiments.make_plant",
-    ("kind", "plant"),
-    lambda v: experiments.make_plant(v, MC_CFG),
-    required=True,
+    "experiments.make_plant", ("kind", "plant"), lambda v: make_plant(v, MC_CFG), required=True
 )
 CASES.option(
     "experiments.make_profile",
     ("kind", "profile"),
-    lambda v: experiments.make_profile(v, MC_CFG.experiment),
+    lambda v: make_profile(v, MC_CFG.experiment),
     required=True,
 )
 

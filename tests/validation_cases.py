@@ -155,6 +155,10 @@ def vector_table(valid, domain, required, n=3, skip=()):
     return t
 
 
+def _keyword(make: Callable[..., Any], name: str, value: Any) -> Any:
+    return make(**{name: value})
+
+
 class Cases(list):
     """The cases of one area, with one builder per kind of argument."""
 
@@ -167,6 +171,14 @@ class Cases(list):
             expect = over.get(cls, entry[1])
             ref = partial(build, entry[2]) if expect == SAME else None
             self.append(Case(cid, cls, arg, partial(build, entry[0]), expect, ref))
+
+    def keywords(self, kind: str, cid: str, make: Callable[..., Any], table, **common):
+        """The builder ``kind`` (``"scalar"``, ``"per_axis"``, ...) for each keyword argument of
+        ``make``: ``table`` maps an argument to ``(valid value, domain)``; ``common`` goes to every
+        call."""
+        for name, (valid, domain) in table.items():
+            build = partial(_keyword, make, name)
+            getattr(self, kind)(cid, name, build, valid=valid, domain=domain, **common)
 
     def scalar(
         self, cid, arg, build, *, valid=None, domain="finite", required=False, skip=(), extra=None
@@ -258,6 +270,37 @@ class Cases(list):
             t.pop(k, None)
         self.emit(cid, arg, build, t)
         self.emit(cid, arg, build, extra or {})
+
+    def times(self, cid, arg, build, *, valid, skip=()):
+        """Sample times of the metrics: shape (N,), finite, strictly increasing."""
+        t = np.asarray(valid, dtype=np.float64)
+        big = np.zeros(2 * t.size)
+        big[::2] = t
+        table = {
+            "nan_element": (np.r_[t[:-1], NAN], VALUE),
+            "+inf_element": (np.r_[t[:-1], INF], VALUE),
+            "-inf_element": (np.r_[-INF, t[1:]], VALUE),
+            "decreasing": (t[::-1].copy(), VALUE),
+            "repeated": (np.r_[t[:1], t[:-1]], VALUE),
+            "2d": (t[None, :].copy(), SHAPE),
+            "wrong_length": (t[:-1].copy(), SHAPE),
+            "str": ("abc", TYPE),
+            "complex_array": (t + 1j, TYPE),
+            "object": (object(), TYPE),
+            "dict": ({"t": 1.0}, TYPE),
+            "None": (None, TYPE),
+            "bool_array": (t > 3, TYPE),
+            "noncontig": (big[::2], SAME, t.copy()),
+            "int_array": (t.astype(np.int64), SAME, t.copy()),
+        }
+        self.emit(cid, arg, build, {k: v for k, v in table.items() if k not in skip})
+
+    def setpoint(self, cid, arg, build, *, valid):
+        """A set point of the metrics (start, goal): a scalar or one value per axis."""
+        t = vector_table(valid, "finite", True)
+        t["bool"] = (True, TYPE)
+        t["scalar_nan"] = (NAN, VALUE)
+        self.emit(cid, arg, build, t)
 
     def flag(self, cid, arg, build, *, required=False):
         """A ``bool`` argument: numbers and strings are rejected (swapped arguments)."""

@@ -13,7 +13,7 @@ import numpy as np
 from . import _core, _validate, profiles
 from .config import PLANTS, PROFILE_ORDER, Config, ExperimentConfig
 
-__all__ = ["make_plant", "make_profile"]
+__all__ = ["make_plant", "make_profile", "make_reference"]
 
 
 def make_profile(kind: str, exp: ExperimentConfig) -> profiles.Profile:
@@ -60,10 +60,9 @@ def make_plant(kind: str, config: Config, **options: Any) -> Any:
 
     Raises
     ------
-    InvalidTypeError
-        ``kind`` is not a string, or ``config`` not a :class:`Config`.
-    InvalidParameterError
-        ``kind`` is not one of :data:`~mecanum_adrc.config.PLANTS`.
+    InvalidTypeError, InvalidParameterError
+        ``kind`` is not one of :data:`~mecanum_adrc.config.PLANTS` (or not a string), or
+        ``config`` is not a :class:`Config`.
     """
     _validate.option(kind, "kind", PLANTS)
     _validate.instance(config, "config", Config, "a Config")
@@ -75,3 +74,13 @@ def make_plant(kind: str, config: Config, **options: Any) -> Any:
         src = config.experiment.sensors
         options["sensors"] = _core.Sensors.ideal() if src == "ideal" else _core.Sensors(source=src)
     return _core.WheeledPlant(config.robot, dt=dt, **options)
+
+
+def make_reference(kind: str, config: Config) -> tuple[profiles.Profile, profiles.ProfileSample]:
+    """The profile ``kind`` of the configuration's move, and its samples on the control grid
+    ``t_k = k dt`` until the end of the move plus the settling time (at least ``duration +
+    settle``; s): the reference a closed-loop run tracks."""
+    exp = config.experiment
+    prof = make_profile(kind, exp)
+    t_end = max(exp.duration + exp.settle, prof.duration + exp.settle)
+    return prof, profiles.grid(prof, config.controller.dt, t_end=t_end)

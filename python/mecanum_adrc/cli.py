@@ -15,7 +15,7 @@ import json
 import math
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from . import __version__
@@ -243,6 +243,26 @@ def format_tables(result: ComparisonResult) -> str:
     return "\n\n".join(blocks)
 
 
+def _write(path: Path, text: str) -> None:
+    """Write ``text`` and a newline to ``path``, creating its folder."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text + "\n")
+
+
+def _finish(
+    args: argparse.Namespace, t0: float, label: str, plot: Callable[[Path], list[Path]]
+) -> int:
+    """Write the figures into ``--out`` (if given) with ``plot``, name them and the elapsed time
+    since ``t0`` (unless ``--quiet``); the exit status 0."""
+    if args.out is not None:
+        paths = plot(args.out)
+        if not args.quiet:
+            print(f"{label}: {', '.join(str(p) for p in paths)}")
+    if not args.quiet:
+        print(f"({time.perf_counter() - t0:.2f} s)")
+    return 0
+
+
 def _compare(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     cfg = load_config(args.config) if args.config else default_config()
@@ -258,17 +278,10 @@ def _compare(args: argparse.Namespace) -> int:
         print()
         print(format_tables(result))
     if args.json is not None:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(result.dumps() + "\n")
+        _write(args.json, result.dumps())
         if not args.quiet:
             print(f"\nnumbers: {args.json}")
-    if args.out is not None:
-        paths = plot_comparison(result, args.out)
-        if not args.quiet:
-            print(f"figures: {', '.join(str(p) for p in paths)}")
-    if not args.quiet:
-        print(f"({time.perf_counter() - t0:.2f} s)")
-    return 0
+    return _finish(args, t0, "figures", lambda out: plot_comparison(result, out))
 
 
 def _montecarlo(args: argparse.Namespace) -> int:
@@ -314,7 +327,6 @@ def _montecarlo(args: argparse.Namespace) -> int:
             )
         )
     if args.json is not None:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
         doc = {
             "schema": "mecanum-adrc/montecarlo/1",
             "trials": args.trials,
@@ -323,14 +335,8 @@ def _montecarlo(args: argparse.Namespace) -> int:
             "config": _finite_or_null(cfg.to_dict()),
             "summary": summaries,
         }
-        args.json.write_text(json.dumps(doc, indent=2) + "\n")
-    if args.out is not None:
-        path = plot_monte_carlo(results, args.out)
-        if not args.quiet:
-            print(f"figure: {path}")
-    if not args.quiet:
-        print(f"({time.perf_counter() - t0:.2f} s)")
-    return 0
+        _write(args.json, json.dumps(doc, indent=2))
+    return _finish(args, t0, "figure", lambda out: [plot_monte_carlo(results, out)])
 
 
 def _config(args: argparse.Namespace) -> int:

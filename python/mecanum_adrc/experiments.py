@@ -19,8 +19,8 @@ from typing import Any
 
 import numpy as np
 
-from . import _validate, metrics, profiles
-from ._build import make_plant, make_profile
+from . import _validate, metrics
+from ._build import make_plant, make_profile, make_reference
 from .config import Config, _finite_or_null, default_config, validate_experiment
 from .labels import AXES, LABELS
 from .simulation import SimulationResult, simulate
@@ -147,7 +147,6 @@ def run_comparison(config: Config | None = None, **plant_options: Any) -> Compar
     _validate.instance(cfg, "config", Config, "a Config")
     exp = cfg.experiment
     validate_experiment(exp)
-    dt = cfg.controller.dt
     controllers = {"": cfg.make_controller()}
     if exp.shaped:
         shaped = cfg.make_controller()
@@ -156,29 +155,16 @@ def run_comparison(config: Config | None = None, **plant_options: Any) -> Compar
     plant = make_plant(exp.plant, cfg, **plant_options)
     scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
     runs: dict[str, ProfileRun] = {}
-    t_end = exp.duration + exp.settle
     for suffix, controller in controllers.items():
         for kind in exp.profiles:
-            prof = make_profile(kind, exp)
-            ref = profiles.grid(prof, dt, t_end=max(t_end, prof.duration + exp.settle))
+            prof, ref = make_reference(kind, cfg)
+            pos, vel, acc = ref.position, ref.velocity, ref.acceleration
             res = simulate(
-                controller,
-                plant,
-                ref.position,
-                ref.velocity,
-                ref.acceleration,
-                q0=exp.start,
-                anti_windup=exp.anti_windup,
+                controller, plant, pos, vel, acc, q0=exp.start, anti_windup=exp.anti_windup
             )
+            effort = {"tau": res.tau, "qdot": res.velocity}
             summ = metrics.summary(
-                res.time,
-                res.pose,
-                res.pos_ref,
-                exp.start,
-                exp.goal,
-                tau=res.tau,
-                qdot=res.velocity,
-                scale=scale,
+                res.time, res.pose, res.pos_ref, exp.start, exp.goal, **effort, scale=scale
             )
             runs[kind + suffix] = ProfileRun(
                 kind + suffix, prof.duration, res, summ, _wheel_extra(res)

@@ -13,6 +13,7 @@ chunking used for the progress bar.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 from collections.abc import Callable, Sequence
@@ -21,8 +22,8 @@ from typing import Any
 
 import numpy as np
 
-from . import _core, _validate, metrics, profiles
-from ._build import make_plant, make_profile
+from . import _core, _validate, metrics
+from ._build import make_plant, make_reference
 from .config import PROFILE_ORDER, Config, default_config, validate_experiment
 from .labels import AXES
 
@@ -128,13 +129,6 @@ class MonteCarloResult:
         return stats
 
 
-def _reference(config: Config, kind: str) -> profiles.ProfileSample:
-    exp = config.experiment
-    prof = make_profile(kind, exp)
-    t_end = max(exp.duration + exp.settle, prof.duration + exp.settle)
-    return profiles.grid(prof, config.controller.dt, t_end=t_end)
-
-
 def monte_carlo(
     config: Config | None = None,
     *,
@@ -190,37 +184,22 @@ def monte_carlo(
         rnd = _validate.instance(randomization, "randomization", Randomization, "a Randomization")
     if progress is not None:
         _validate.function(progress, "progress", "callable as progress(done, trials)")
-    ref = _reference(cfg, profile)
+    _, ref = make_reference(profile, cfg)
     controller = cfg.make_controller()
     plant = make_plant(exp.plant, cfg)
     scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
     if chunk is None:
         chunk = trials if progress is None else max(1, math.ceil(trials / 50))
+    pos, vel, acc = ref.position, ref.velocity, ref.acceleration
+    move = {"start": exp.start, "goal": exp.goal, "held_scale": scale}
+    widths = dataclasses.asdict(rnd)  # mass, inertia, friction, motor, disturbance, noise
     parts: list[dict[str, np.ndarray]] = []
     done = 0
     while done < trials:
         n = min(chunk, trials - done)
+        run = {"trials": n, "seed": seed, "first": done, "threads": threads}
         parts.append(
-            _core.monte_carlo_trials(
-                controller,
-                plant,
-                ref.position,
-                ref.velocity,
-                ref.acceleration,
-                start=exp.start,
-                goal=exp.goal,
-                held_scale=scale,
-                trials=n,
-                seed=seed,
-                first=done,
-                threads=threads,
-                mass=rnd.mass,
-                inertia=rnd.inertia,
-                friction=rnd.friction,
-                motor=rnd.motor,
-                disturbance=rnd.disturbance,
-                noise=rnd.noise,
-            )
+            _core.monte_carlo_trials(controller, plant, pos, vel, acc, **move, **run, **widths)
         )
         done += n
         if progress is not None:

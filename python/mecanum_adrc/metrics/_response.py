@@ -15,16 +15,7 @@ from .._validate import fraction, non_negative, positive, timed_signal
 from .._validate import per_axis as _per_axis
 from ..exceptions import InvalidParameterError
 from ..labels import AXES
-
-__all__ = [
-    "HELD_ATOL",
-    "held_axis_scale",
-    "overshoot",
-    "peak_time",
-    "rise_time",
-    "settling_time",
-    "steady_state_error",
-]
+from ._docs import documented
 
 FloatArray = NDArray[np.float64]
 PerAxis = Any  # float for a 1-D signal, FloatArray of shape (m,) for a 2-D one
@@ -125,6 +116,7 @@ def held_axis_scale(start: ArrayLike, goal: ArrayLike, lever_arm: float) -> Floa
     return np.array([length, length, length / d])
 
 
+@documented
 def overshoot(
     t: ArrayLike,
     y: ArrayLike,
@@ -160,8 +152,7 @@ def overshoot(
         Sample times in s, strictly increasing (checked, otherwise unused).
     y : array_like, shape (N,) or (N, m)
         Actual response per axis (m or rad).
-    start, goal : float or array_like, shape (m,)
-        Initial and final set point per axis (m or rad).
+    {start_goal}
     scale : float or array_like, shape (m,), optional
         Denominator for held axes (m or rad), finite and > 0 there; entries for moving axes are
         ignored (may be NaN). Required when an axis is held.
@@ -170,7 +161,7 @@ def overshoot(
 
     Returns
     -------
-    float or ndarray, shape (m,)
+    {result}
         ``Mp`` in %, >= 0.
 
     Raises
@@ -198,6 +189,7 @@ def overshoot(
     return _out(mp, one)
 
 
+@documented
 def peak_time(
     t: ArrayLike, y: ArrayLike, start: ArrayLike, goal: ArrayLike, *, atol: float = HELD_ATOL
 ) -> PerAxis:
@@ -211,18 +203,14 @@ def peak_time(
 
     Parameters
     ----------
-    t : array_like, shape (N,)
-        Sample times in s, strictly increasing.
-    y : array_like, shape (N,) or (N, m)
-        Actual response (m or rad).
-    start, goal : float or array_like, shape (m,)
-        Initial and final set point per axis (m or rad).
-    atol : float, optional
-        Held-axis threshold (m or rad), see :func:`overshoot`.
+    {t}
+    {y}
+    {start_goal}
+    {atol}
 
     Returns
     -------
-    float or ndarray, shape (m,)
+    {result}
         Peak time in s, measured from ``t[0]``.
 
     Examples
@@ -237,6 +225,7 @@ def peak_time(
     return _out(tt[np.argmax(excursion, axis=0)] - tt[0], one)
 
 
+@documented
 def settling_time(
     t: ArrayLike,
     y: ArrayLike,
@@ -259,23 +248,19 @@ def settling_time(
 
     Parameters
     ----------
-    t : array_like, shape (N,)
-        Sample times in s, strictly increasing.
-    y : array_like, shape (N,) or (N, m)
-        Actual response (m or rad).
-    start, goal : float or array_like, shape (m,)
-        Initial and final set point per axis (m or rad).
+    {t}
+    {y}
+    {start_goal}
     band : float, optional
         Half-width of the band as a fraction of the displacement (or of ``scale``),
         ``0 < band < 1``.
     scale : float or array_like, shape (m,), optional
         Band reference for held axes (m or rad); required when an axis is held.
-    atol : float, optional
-        Held-axis threshold (m or rad), see :func:`overshoot`.
+    {atol}
 
     Returns
     -------
-    float or ndarray, shape (m,)
+    {result}
         Settling time in s from ``t[0]`` (NaN: not settled).
 
     Raises
@@ -322,6 +307,7 @@ def _first_crossing(t: FloatArray, f: FloatArray, level: float) -> float:
     return float(t[i - 1] + (level - f0) / (f1 - f0) * (t[i] - t[i - 1]))
 
 
+@documented
 def rise_time(
     t: ArrayLike,
     y: ArrayLike,
@@ -341,20 +327,16 @@ def rise_time(
 
     Parameters
     ----------
-    t : array_like, shape (N,)
-        Sample times in s, strictly increasing.
-    y : array_like, shape (N,) or (N, m)
-        Actual response (m or rad).
-    start, goal : float or array_like, shape (m,)
-        Initial and final set point per axis (m or rad).
+    {t}
+    {y}
+    {start_goal}
     low, high : float, optional
         Fractions of the displacement, ``0 < low < high < 1``.
-    atol : float, optional
-        Held-axis threshold (m or rad), see :func:`overshoot`.
+    {atol}
 
     Returns
     -------
-    float or ndarray, shape (m,)
+    {result}
         Rise time in s.
 
     Examples
@@ -375,6 +357,7 @@ def rise_time(
     return _out(out, one)
 
 
+@documented
 def steady_state_error(
     t: ArrayLike, y: ArrayLike, goal: ArrayLike, *, window: float | None = None
 ) -> PerAxis:
@@ -388,10 +371,8 @@ def steady_state_error(
 
     Parameters
     ----------
-    t : array_like, shape (N,)
-        Sample times in s, strictly increasing.
-    y : array_like, shape (N,) or (N, m)
-        Actual response (m or rad).
+    {t}
+    {y}
     goal : float or array_like, shape (m,)
         Final set point per axis (m or rad).
     window : float, optional
@@ -400,7 +381,7 @@ def steady_state_error(
 
     Returns
     -------
-    float or ndarray, shape (m,)
+    {result}
         Mean final error (m or rad).
 
     Examples

@@ -6,29 +6,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._validate import same_shape, sample_times, signal, signal_pair
-from ._response import (
-    HELD_ATOL,
-    FloatArray,
-    PerAxis,
-    overshoot,
-    peak_time,
-    rise_time,
-    settling_time,
-    steady_state_error,
-)
-from ._tracking import (
-    control_energy,
-    iae,
-    ise,
-    itae,
-    max_abs_error,
-    mechanical_work,
-    peak_abs,
-    peak_jerk,
-    rmse,
-)
-
-__all__ = ["SUMMARY_KEYS", "SUMMARY_UNITS", "summary"]
+from . import _response as response
+from . import _tracking as tracking
+from ._response import HELD_ATOL, FloatArray, PerAxis
 
 #: Unit of each :func:`summary` entry for the package's axes ``(x, y, theta)``.
 SUMMARY_UNITS: dict[str, tuple[str, str, str]] = {
@@ -144,17 +124,19 @@ def summary(
 
     E = Q - R
     out: dict[str, FloatArray] = {
-        "overshoot_pct": arr(overshoot(tt, Q, start, goal, scale=scale, atol=atol)),
-        "peak_time": arr(peak_time(tt, Q, start, goal, atol=atol)),
-        "rise_time": arr(rise_time(tt, Q, start, goal, atol=atol)),
-        "settling_time": arr(settling_time(tt, Q, start, goal, band, scale=scale, atol=atol)),
-        "steady_state_error": arr(steady_state_error(tt, Q, goal, window=window)),
-        "rmse": arr(rmse(Q, R)),
-        "max_abs_error": arr(max_abs_error(Q, R)),
-        "iae": arr(iae(tt, E)),
-        "ise": arr(ise(tt, E)),
-        "itae": arr(itae(tt, E)),
-        "peak_jerk": arr(peak_jerk(tt, Q)),
+        "overshoot_pct": arr(response.overshoot(tt, Q, start, goal, scale=scale, atol=atol)),
+        "peak_time": arr(response.peak_time(tt, Q, start, goal, atol=atol)),
+        "rise_time": arr(response.rise_time(tt, Q, start, goal, atol=atol)),
+        "settling_time": arr(
+            response.settling_time(tt, Q, start, goal, band, scale=scale, atol=atol)
+        ),
+        "steady_state_error": arr(response.steady_state_error(tt, Q, goal, window=window)),
+        "rmse": arr(tracking.rmse(Q, R)),
+        "max_abs_error": arr(tracking.max_abs_error(Q, R)),
+        "iae": arr(tracking.iae(tt, E)),
+        "ise": arr(tracking.ise(tt, E)),
+        "itae": arr(tracking.itae(tt, E)),
+        "peak_jerk": arr(tracking.peak_jerk(tt, Q)),
         "peak_abs_tau": nan.copy(),
         "control_energy": nan.copy(),
         "mechanical_work": nan.copy(),
@@ -162,10 +144,10 @@ def summary(
     if tau is not None:
         T, one_t = signal(tau, "tau", tt.size)
         same_shape(Q, T, ("q", "tau"), (one_q, one_t))
-        out["peak_abs_tau"] = arr(peak_abs(T))
-        out["control_energy"] = arr(control_energy(tt, T))
+        out["peak_abs_tau"] = arr(tracking.peak_abs(T))
+        out["control_energy"] = arr(tracking.control_energy(tt, T))
         if qdot is not None:
             V, one_v = signal(qdot, "qdot", tt.size)
             same_shape(Q, V, ("q", "qdot"), (one_q, one_v))
-            out["mechanical_work"] = arr(mechanical_work(tt, T, V))
+            out["mechanical_work"] = arr(tracking.mechanical_work(tt, T, V))
     return out

@@ -10,20 +10,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._validate import flag, sample_times, shape_error, signal, signal_pair, timed_signal
+from ._docs import documented
 from ._response import FloatArray, PerAxis, _out
-
-__all__ = [
-    "control_energy",
-    "iae",
-    "ise",
-    "itae",
-    "jerk",
-    "max_abs_error",
-    "mechanical_work",
-    "peak_abs",
-    "peak_jerk",
-    "rmse",
-]
 
 
 def _trapz(t: FloatArray, f: FloatArray) -> FloatArray:
@@ -37,6 +25,7 @@ def _trapz(t: FloatArray, f: FloatArray) -> FloatArray:
 # --------------------------------------------------------------------------------------------------
 
 
+@documented
 def rmse(y: ArrayLike, ref: ArrayLike, *, t: ArrayLike | None = None) -> PerAxis:
     """Root-mean-square tracking error, per axis, in the axis unit (m or rad).
 
@@ -46,16 +35,14 @@ def rmse(y: ArrayLike, ref: ArrayLike, *, t: ArrayLike | None = None) -> PerAxis
 
     Parameters
     ----------
-    y : array_like, shape (N,) or (N, m)
-        Actual response (m or rad).
-    ref : array_like, same shape as ``y``
-        Reference (m or rad).
+    {y}
+    {ref}
     t : array_like, shape (N,), optional
         Sample times in s, strictly increasing; selects the time-weighted form.
 
     Returns
     -------
-    float or ndarray, shape (m,)
+    {result}
         RMSE (m or rad), >= 0.
 
     Examples
@@ -73,19 +60,18 @@ def rmse(y: ArrayLike, ref: ArrayLike, *, t: ArrayLike | None = None) -> PerAxis
     return _out(np.sqrt(_trapz(tt, e2) / (tt[-1] - tt[0])), one_y)
 
 
+@documented
 def max_abs_error(y: ArrayLike, ref: ArrayLike) -> PerAxis:
     """Largest absolute tracking error ``max_k |y_k - ref_k|``, per axis (m or rad).
 
     Parameters
     ----------
-    y : array_like, shape (N,) or (N, m)
-        Actual response (m or rad).
-    ref : array_like, same shape as ``y``
-        Reference (m or rad).
+    {y}
+    {ref}
 
     Returns
     -------
-    float or ndarray, shape (m,)
+    {result}
         Maximum absolute error (m or rad).
 
     Examples
@@ -97,19 +83,18 @@ def max_abs_error(y: ArrayLike, ref: ArrayLike) -> PerAxis:
     return _out(np.max(np.abs(Y - R), axis=0), one_y)
 
 
+@documented
 def iae(t: ArrayLike, e: ArrayLike) -> PerAxis:
     """Integral of the absolute error ``int |e| dt`` (trapezoidal), per axis.
 
     Parameters
     ----------
-    t : array_like, shape (N,)
-        Sample times in s, strictly increasing.
-    e : array_like, shape (N,) or (N, m)
-        Error ``y - ref`` (m or rad).
+    {t}
+    {e}
 
     Returns
     -------
-    float or ndarray, shape (m,)
+    {result}
         IAE in m s or rad s.
 
     Examples
@@ -121,19 +106,18 @@ def iae(t: ArrayLike, e: ArrayLike) -> PerAxis:
     return _out(_trapz(tt, np.abs(E)), one)
 
 
+@documented
 def ise(t: ArrayLike, e: ArrayLike) -> PerAxis:
     """Integral of the squared error ``int e^2 dt`` (trapezoidal), per axis.
 
     Parameters
     ----------
-    t : array_like, shape (N,)
-        Sample times in s, strictly increasing.
-    e : array_like, shape (N,) or (N, m)
-        Error ``y - ref`` (m or rad).
+    {t}
+    {e}
 
     Returns
     -------
-    float or ndarray, shape (m,)
+    {result}
         ISE in m^2 s or rad^2 s.
 
     Examples
@@ -145,6 +129,7 @@ def ise(t: ArrayLike, e: ArrayLike) -> PerAxis:
     return _out(_trapz(tt, E**2), one)
 
 
+@documented
 def itae(t: ArrayLike, e: ArrayLike) -> PerAxis:
     """Integral of time-weighted absolute error ``int (t - t[0]) |e| dt`` (trapezoidal), per axis.
 
@@ -153,14 +138,12 @@ def itae(t: ArrayLike, e: ArrayLike) -> PerAxis:
 
     Parameters
     ----------
-    t : array_like, shape (N,)
-        Sample times in s, strictly increasing.
-    e : array_like, shape (N,) or (N, m)
-        Error ``y - ref`` (m or rad).
+    {t}
+    {e}
 
     Returns
     -------
-    float or ndarray, shape (m,)
+    {result}
         ITAE in m s^2 or rad s^2.
 
     Examples
@@ -177,6 +160,7 @@ def itae(t: ArrayLike, e: ArrayLike) -> PerAxis:
 # --------------------------------------------------------------------------------------------------
 
 
+@documented
 def peak_abs(tau: ArrayLike) -> PerAxis:
     """Peak absolute value ``max_k |tau_k|``, per axis.
 
@@ -187,7 +171,7 @@ def peak_abs(tau: ArrayLike) -> PerAxis:
 
     Returns
     -------
-    float or ndarray, shape (m,)
+    {result}
         Peak ``|tau|`` in the unit of ``tau``.
 
     Examples
@@ -199,6 +183,7 @@ def peak_abs(tau: ArrayLike) -> PerAxis:
     return _out(np.max(np.abs(T), axis=0), one)
 
 
+@documented
 def control_energy(t: ArrayLike, tau: ArrayLike) -> PerAxis:
     """Control effort ``int tau^2 dt`` (trapezoidal), per axis.
 
@@ -208,14 +193,12 @@ def control_energy(t: ArrayLike, tau: ArrayLike) -> PerAxis:
 
     Parameters
     ----------
-    t : array_like, shape (N,)
-        Sample times in s, strictly increasing.
-    tau : array_like, shape (N,) or (N, m)
-        Generalized force (N, N, N m).
+    {t}
+    {tau}
 
     Returns
     -------
-    float or ndarray, shape (m,)
+    {result}
         Effort in N^2 s (x, y) or N^2 m^2 s (theta).
 
     Examples
@@ -227,6 +210,7 @@ def control_energy(t: ArrayLike, tau: ArrayLike) -> PerAxis:
     return _out(_trapz(tt, T**2), one)
 
 
+@documented
 def mechanical_work(
     t: ArrayLike, tau: ArrayLike, qdot: ArrayLike, *, per_axis: bool = True
 ) -> PerAxis:
@@ -238,10 +222,8 @@ def mechanical_work(
 
     Parameters
     ----------
-    t : array_like, shape (N,)
-        Sample times in s, strictly increasing.
-    tau : array_like, shape (N,) or (N, m)
-        Generalized force (N, N, N m).
+    {t}
+    {tau}
     qdot : array_like, same shape as ``tau``
         Velocity (m/s, m/s, rad/s), in the same frame as ``tau``.
     per_axis : bool, optional
@@ -249,7 +231,7 @@ def mechanical_work(
 
     Returns
     -------
-    float or ndarray, shape (m,)
+    {result}
         Work in J (N m = N m/s s; N m rad/s s = J).
 
     Examples
@@ -272,6 +254,7 @@ def _third_derivative(t: FloatArray, Q: FloatArray) -> FloatArray:
     return 6.0 * d
 
 
+@documented
 def jerk(t: ArrayLike, q: ArrayLike) -> tuple[FloatArray, PerAxis]:
     """Finite-difference jerk (third derivative) of the actual motion, without smoothing.
 
@@ -290,10 +273,8 @@ def jerk(t: ArrayLike, q: ArrayLike) -> tuple[FloatArray, PerAxis]:
 
     Parameters
     ----------
-    t : array_like, shape (N,)
-        Sample times in s, strictly increasing, N >= 4.
-    q : array_like, shape (N,) or (N, m)
-        Position (m or rad).
+    {t4}
+    {q}
 
     Returns
     -------
@@ -314,6 +295,7 @@ def jerk(t: ArrayLike, q: ArrayLike) -> tuple[FloatArray, PerAxis]:
     return t_mid, (j[:, 0] if one else j)
 
 
+@documented
 def peak_jerk(t: ArrayLike, q: ArrayLike) -> PerAxis:
     """Peak absolute finite-difference jerk of the actual motion, per axis.
 
@@ -322,14 +304,12 @@ def peak_jerk(t: ArrayLike, q: ArrayLike) -> PerAxis:
 
     Parameters
     ----------
-    t : array_like, shape (N,)
-        Sample times in s, strictly increasing, N >= 4.
-    q : array_like, shape (N,) or (N, m)
-        Position (m or rad).
+    {t4}
+    {q}
 
     Returns
     -------
-    float or ndarray, shape (m,)
+    {result}
         Peak ``|jerk|`` in m/s^3 or rad/s^3.
 
     Examples

@@ -15,14 +15,6 @@ from .._validate import non_negative_array, positive_array
 from ._pieces import Pieces, pieces_eval
 from ._samples import ProfileSample, times
 
-__all__ = [
-    "JerkLimitedTimes",
-    "jerk_limited_times",
-    "jerk_limited_trajectory",
-    "segment_pieces",
-    "segment_times",
-]
-
 
 class JerkLimitedTimes(NamedTuple):
     """Segment times of a rest-to-rest seven-segment jerk-limited profile.

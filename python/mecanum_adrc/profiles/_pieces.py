@@ -11,8 +11,6 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-__all__ = ["Pieces", "pieces_eval", "pieces_into"]
-
 
 class Pieces(NamedTuple):
     """A piecewise cubic in Taylor form about one anchor time per segment.

@@ -21,31 +21,8 @@ from .._validate import (
     vector,
 )
 from ..exceptions import InvalidParameterError
+from . import scalings
 from ._samples import ProfileSample, times_ordered
-from .scalings import (
-    CallableScaling,
-    CubicScaling,
-    JerkLimitedScaling,
-    QuinticScaling,
-    StepScaling,
-    TimeScaling,
-    TrapezoidalScaling,
-    _ClosedForm,
-    duration_options,
-)
-
-__all__ = [
-    "PROFILES",
-    "Profile",
-    "cubic",
-    "from_scaling",
-    "grid",
-    "jerk_limited",
-    "make",
-    "quintic",
-    "step",
-    "trapezoid",
-]
 
 _AXES = "(x, y, theta)"
 _POSE = f"3 real numbers {_AXES} in (m, m, rad)"
@@ -111,10 +88,12 @@ class Profile:
         If a pose has a NaN or infinite entry.
     """
 
-    def __init__(self, start: Any, goal: Any, scaling: TimeScaling, *, kind: str = "custom"):
+    def __init__(
+        self, start: Any, goal: Any, scaling: scalings.TimeScaling, *, kind: str = "custom"
+    ):
         self._start = _pose(start, "start")
         self._goal = _pose(goal, "goal")
-        instance(scaling, "scaling", TimeScaling, "a TimeScaling")
+        instance(scaling, "scaling", scalings.TimeScaling, "a TimeScaling")
         delta = self._goal - self._start
         delta.setflags(write=False)
         self._delta = delta
@@ -122,7 +101,7 @@ class Profile:
         end = self._start + delta
         differs = (end != self._goal) | (np.signbit(end) != np.signbit(self._goal))
         self._inexact = np.flatnonzero(differs).tolist()
-        self._scaling = scaling if np.any(delta != 0.0) else StepScaling()
+        self._scaling = scaling if np.any(delta != 0.0) else scalings.StepScaling()
         self._kind = str(kind)
 
     @property
@@ -146,7 +125,7 @@ class Profile:
         return self._scaling.duration
 
     @property
-    def scaling(self) -> TimeScaling:
+    def scaling(self) -> scalings.TimeScaling:
         """The time scaling (a :class:`StepScaling` for a zero-length move)."""
         return self._scaling
 
@@ -187,7 +166,7 @@ class Profile:
         tt, ordered = times_ordered(t)
         sc = self._scaling
         out = np.empty((4,) + tt.shape + (3,))  # one block: position, velocity, acceleration, jerk
-        if not (isinstance(sc, _ClosedForm) and sc._unit_s):  # a custom scaling
+        if not (isinstance(sc, scalings._ClosedForm) and sc._unit_s):  # a custom scaling
             self._fill(out, np.stack(sc._sample(tt)))
         elif not ordered:
             self._fill(out, sc._rows(tt, False))
@@ -255,7 +234,7 @@ def step(start: Any, goal: Any) -> Profile:
         Position = goal for every ``t >= 0``; velocity, acceleration, jerk zero (the Dirac
         impulses of a step are not represented).
     """
-    return Profile(start, goal, StepScaling(), kind="step")
+    return Profile(start, goal, scalings.StepScaling(), kind="step")
 
 
 def trapezoid(
@@ -292,6 +271,7 @@ def trapezoid(
     Returns
     -------
     Profile
+        Of kind ``"trapezoid"`` (a step for a zero-length move).
 
     Raises
     ------
@@ -317,18 +297,18 @@ def trapezoid(
             )
         T = None
     else:
-        T = duration_options(duration, a, accel_fraction, v)
+        T = scalings.duration_options(duration, a, accel_fraction, v)
         if accel_fraction is not None:
             accel_fraction = fraction(accel_fraction, "accel_fraction", 0.5, inclusive=True)
     delta = _moves(p0, p1)
     if delta is None:
-        return Profile(p0, p1, StepScaling(), kind="trapezoid")
+        return Profile(p0, p1, scalings.StepScaling(), kind="trapezoid")
     vs = None if v is None else _scaling_limit(v, delta)
     as_ = None if a is None else _scaling_limit(a, delta)
     if not all(math.isfinite(x) for x in (vs, as_) if x is not None):
-        return Profile(p0, p1, StepScaling(), kind="trapezoid")  # |delta| ~ 1e-308: a step
+        return Profile(p0, p1, scalings.StepScaling(), kind="trapezoid")  # |delta| ~ 1e-308: a step
     if T is None:
-        sc = TrapezoidalScaling(vs, as_)  # type: ignore[arg-type]
+        sc = scalings.TrapezoidalScaling(vs, as_)  # type: ignore[arg-type]
     else:
         # feasibility in pose terms (1/v_s and 2/sqrt(a_s) are times of the binding axis)
         if as_ is not None and as_ * T * T < 4.0 * (1.0 - 1e-12):
@@ -341,7 +321,9 @@ def trapezoid(
                 f"v_max: cruising at v_max needs duration in ({1.0 / vs!r}, {2.0 / vs!r}] s "
                 f"(|delta_i|/v_max_i on the binding axis, and twice that); got duration {T!r} s"
             )
-        sc = TrapezoidalScaling.from_duration(T, a_max=as_, accel_fraction=accel_fraction, v_max=vs)
+        sc = scalings.TrapezoidalScaling.from_duration(
+            T, a_max=as_, accel_fraction=accel_fraction, v_max=vs
+        )
     return Profile(p0, p1, sc, kind="trapezoid")
 
 
@@ -356,14 +338,15 @@ def cubic(start: Any, goal: Any, duration: float) -> Profile:
     start, goal : array_like
         Poses ``(x, y, theta)`` (m, m, rad).
     duration : float
-        ``T`` (s), > 0.
+        ``T`` (s), > 0; the peak speed along the line is ``1.5 |goal - start| / T``, at ``T/2``.
 
     Returns
     -------
     Profile
+        Of kind ``"cubic"``.
     """
     p0, p1 = _pose(start, "start"), _pose(goal, "goal")
-    return Profile(p0, p1, CubicScaling(duration), kind="cubic")
+    return Profile(p0, p1, scalings.CubicScaling(duration), kind="cubic")
 
 
 def quintic(start: Any, goal: Any, duration: float) -> Profile:
@@ -374,14 +357,16 @@ def quintic(start: Any, goal: Any, duration: float) -> Profile:
     start, goal : array_like
         Poses ``(x, y, theta)`` (m, m, rad).
     duration : float
-        ``T`` (s), > 0.
+        ``T`` (s), > 0; the peak speed along the line is ``1.875 |goal - start| / T``, at
+        ``T/2``, and the peak acceleration ``5.7735 |goal - start| / T^2``.
 
     Returns
     -------
     Profile
+        Of kind ``"quintic"``.
     """
     p0, p1 = _pose(start, "start"), _pose(goal, "goal")
-    return Profile(p0, p1, QuinticScaling(duration), kind="quintic")
+    return Profile(p0, p1, scalings.QuinticScaling(duration), kind="quintic")
 
 
 def jerk_limited(start: Any, goal: Any, *, v_max: Any, a_max: Any, j_max: Any) -> Profile:
@@ -404,6 +389,7 @@ def jerk_limited(start: Any, goal: Any, *, v_max: Any, a_max: Any, j_max: Any) -
     Returns
     -------
     Profile
+        Of kind ``"jerk_limited"`` (a step for a zero-length move).
 
     Raises
     ------
@@ -422,18 +408,20 @@ def jerk_limited(start: Any, goal: Any, *, v_max: Any, a_max: Any, j_max: Any) -
     v, a, j = _limit(v_max, "v_max"), _limit(a_max, "a_max"), _limit(j_max, "j_max")
     delta = _moves(p0, p1)
     if delta is None:
-        return Profile(p0, p1, StepScaling(), kind="jerk_limited")
+        return Profile(p0, p1, scalings.StepScaling(), kind="jerk_limited")
     lims = [_scaling_limit(x, delta) for x in (v, a, j)]
     if not all(math.isfinite(x) for x in lims):
-        return Profile(p0, p1, StepScaling(), kind="jerk_limited")  # |delta| ~ 1e-308: a step
-    sc = JerkLimitedScaling(*lims)
+        return Profile(
+            p0, p1, scalings.StepScaling(), kind="jerk_limited"
+        )  # |delta| ~ 1e-308: a step
+    sc = scalings.JerkLimitedScaling(*lims)
     return Profile(p0, p1, sc, kind="jerk_limited")
 
 
 def from_scaling(
     start: Any,
     goal: Any,
-    scaling: TimeScaling | Callable[[np.ndarray], Any],
+    scaling: scalings.TimeScaling | Callable[[np.ndarray], Any],
     duration: float | None = None,
     *,
     kind: str = "custom",
@@ -455,6 +443,7 @@ def from_scaling(
     Returns
     -------
     Profile
+        Of kind ``kind``.
 
     Examples
     --------
@@ -464,7 +453,7 @@ def from_scaling(
     >>> p.sample(1.0).position.tolist()
     [1.0, 1.0, 0.0]
     """
-    if isinstance(scaling, TimeScaling):
+    if isinstance(scaling, scalings.TimeScaling):
         if duration is not None:
             raise InvalidParameterError("duration is only for a callable scaling")
         sc = scaling
@@ -472,7 +461,7 @@ def from_scaling(
         function(scaling, "scaling", "a TimeScaling or a callable t -> (s, ds, d2s, d3s)")
         if duration is None:
             raise InvalidParameterError("a callable scaling needs duration (s), > 0")
-        sc = CallableScaling(scaling, duration)
+        sc = scalings.CallableScaling(scaling, duration)
     return Profile(start, goal, sc, kind=kind)
 
 
@@ -502,6 +491,7 @@ def make(kind: str, start: Any, goal: Any, **options: Any) -> Profile:
     Returns
     -------
     Profile
+        Of kind ``kind``.
 
     Raises
     ------

@@ -8,8 +8,6 @@ import numpy as np
 
 from .._validate import array, value_error
 
-__all__ = ["ProfileSample", "ScalingSample", "times", "times_ordered"]
-
 
 class ScalingSample(NamedTuple):
     """Values of a time scaling at the requested times.

@@ -123,8 +123,13 @@ class TimeScaling(abc.ABC):
             d3s = np.where(inside, d3s, 0.0)
         return ScalingSample(s, ds, d2s, d3s)
 
+    def _repr_fields(self) -> dict[str, Any]:
+        """The keyword fields of the repr (the subclasses name their parameters)."""
+        return {"duration": self.duration}
+
     def __repr__(self) -> str:
-        return f"{type(self).__name__}(duration={self.duration!r})"
+        fields = ", ".join(f"{k}={v!r}" for k, v in self._repr_fields().items())
+        return f"{type(self).__name__}({fields})"
 
 
 class _ClosedForm(TimeScaling):
@@ -204,8 +209,8 @@ class StepScaling(_ClosedForm):
         out[0] = 1.0
         out[1:] = 0.0
 
-    def __repr__(self) -> str:
-        return "StepScaling()"
+    def _repr_fields(self) -> dict[str, Any]:
+        return {}
 
 
 class _Piecewise(_ClosedForm):
@@ -375,14 +380,18 @@ class TrapezoidalScaling(_Piecewise):
         """Duration of one ramp ``T_a`` (s)."""
         return self._ta
 
-    def __repr__(self) -> str:
-        return (
-            f"TrapezoidalScaling(duration={self._T!r}, peak_velocity={self._v!r}, "
-            f"acceleration={self._a!r})"
-        )
+    def _repr_fields(self) -> dict[str, Any]:
+        return {"duration": self._T, "peak_velocity": self._v, "acceleration": self._a}
 
 
-class CubicScaling(_ClosedForm):
+class _Polynomial(_ClosedForm):
+    """Base of the polynomial scalings of a given duration ``T`` (s), in ``u = t/T``."""
+
+    def __init__(self, duration: float) -> None:
+        self._T = positive(duration, "duration", "s")
+
+
+class CubicScaling(_Polynomial):
     """Cubic polynomial ``s = 3u^2 - 2u^3``, ``u = t/T`` (the paper's "S-curve", eq. 10).
 
     ``ds = 6u(1-u)/T``, ``d2s = (6 - 12u)/T^2``, ``d3s = -12/T^3``. The velocity is zero at both
@@ -402,9 +411,6 @@ class CubicScaling(_ClosedForm):
     (1.5, -1.5)
     """
 
-    def __init__(self, duration: float) -> None:
-        self._T = positive(duration, "duration", "s")
-
     def _evaluate_into(self, t: np.ndarray, out: np.ndarray, ordered: bool) -> None:
         # in place, scratch in the rows not yet written: u in out[3], then the formulas
         T = self._T
@@ -423,7 +429,7 @@ class CubicScaling(_ClosedForm):
         u[...] = -12.0 / (T * T * T)
 
 
-class QuinticScaling(_ClosedForm):
+class QuinticScaling(_Polynomial):
     """Quintic polynomial ``s = 10u^3 - 15u^4 + 6u^5``, ``u = t/T``.
 
     ``ds = 30u^2(1-u)^2/T``, ``d2s = 60u(1-u)(1-2u)/T^2``, ``d3s = 60(1 - 6u + 6u^2)/T^3``.
@@ -436,9 +442,6 @@ class QuinticScaling(_ClosedForm):
     duration : float
         ``T`` (s), > 0.
     """
-
-    def __init__(self, duration: float) -> None:
-        self._T = positive(duration, "duration", "s")
 
     def _evaluate_into(self, t: np.ndarray, out: np.ndarray, ordered: bool) -> None:
         # in place: u in out[3], w = u (1 - u) in out[2] until the last two rows are written
@@ -506,11 +509,8 @@ class JerkLimitedScaling(_Piecewise):
         """Segment times and peaks (floats; s, 1/s, 1/s^2)."""
         return self._times
 
-    def __repr__(self) -> str:
-        return (
-            f"JerkLimitedScaling(v_max={self._v!r}, a_max={self._a!r}, j_max={self._j!r}, "
-            f"duration={self.duration!r})"
-        )
+    def _repr_fields(self) -> dict[str, Any]:
+        return {"v_max": self._v, "a_max": self._a, "j_max": self._j, "duration": self._T}
 
 
 class CallableScaling(TimeScaling):
