@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import tempfile
+from typing import Any
 
 import pytest
 from validation_cases import SAME, TYPE, VALUE, Case, Cases, case_ids, check
@@ -29,19 +30,11 @@ def _load_toml(text: str):
 
 
 # config -----------------------------------------------------------------------------------
+_FROM_DICT = "config.from_dict"
+_NOT_DATA = {"None": (None, TYPE), "int": (1, TYPE), "list": ([], TYPE), "str": ("robot", TYPE)}
+CASES.emit(_FROM_DICT, "data", config.from_dict, _NOT_DATA)
 CASES.emit(
-    "config.from_dict",
-    "data",
-    config.from_dict,
-    {
-        "None": (None, TYPE),
-        "int": (1, TYPE),
-        "list": ([], TYPE),
-        "str": ("robot", TYPE),
-    },
-)
-CASES.emit(
-    "config.from_dict",
+    _FROM_DICT,
     ("robot",),
     lambda v: config.from_dict({"robot": v}),
     {"section_not_table": (1.0, TYPE), "section_list": ([1.0], TYPE)},
@@ -56,66 +49,31 @@ CASES.emit(
     },
 )
 _TOML_SKIP = ("bytes", "complex_array", "bool_array", "noncontig", "int_array", "object")
-CASES.scalar(
-    "config.from_dict",
-    "mass",
-    lambda v: config.from_dict({"robot": {"mass": v}}),
-    valid=5.0,
-    domain="positive",
-)
-CASES.vector(
-    "config.from_dict",
-    "friction",
-    lambda v: config.from_dict({"robot": {"friction": v}}),
-    valid=[2, 2, 1],
-    domain="nonneg",
-    skip=_TOML_SKIP,
-)
-CASES.per_axis(
-    "config.from_dict",
-    "cutoff",
-    lambda v: config.from_dict({"gains": {"cutoff": v}}),
-    valid=[10, 20, 30],
-    domain="positive",
-    skip=_TOML_SKIP,
-)
-CASES.scalar(
-    "config.from_dict",
-    "dt",
-    lambda v: config.from_dict({"controller": {"dt": v}, "gains": {"cutoff": 0.5}}),
-    valid=1.0,
-    domain="positive",
-)
-CASES.option(
-    "config.from_dict", "observer", lambda v: config.from_dict({"controller": {"observer": v}})
-)
-CASES.flag(
-    "config.from_dict", "rejection", lambda v: config.from_dict({"controller": {"rejection": v}})
-)
+
+
+def _toml(section: str, key: str, **others: Any):
+    """``v -> config.from_dict({section: {key: v}, **others})``: one value of a parsed document."""
+    return lambda v: config.from_dict({section: {key: v}, **others})
+
+
+CASES.scalar(_FROM_DICT, "mass", _toml("robot", "mass"), valid=5.0, domain="positive")
+_friction = _toml("robot", "friction")
+CASES.vector(_FROM_DICT, "friction", _friction, valid=[2, 2, 1], domain="nonneg", skip=_TOML_SKIP)
+_cutoff = _toml("gains", "cutoff")
+_positive = {"domain": "positive", "skip": _TOML_SKIP}
+CASES.per_axis(_FROM_DICT, "cutoff", _cutoff, valid=[10, 20, 30], **_positive)
+_dt = _toml("controller", "dt", gains={"cutoff": 0.5})
+CASES.scalar(_FROM_DICT, "dt", _dt, valid=1.0, domain="positive")
+CASES.option(_FROM_DICT, "observer", _toml("controller", "observer"))
+CASES.flag(_FROM_DICT, "rejection", _toml("controller", "rejection"))
 for _k, _v, _dom in [("duration", 4.0, "positive"), ("settle", 1.0, "nonneg")]:
-    CASES.scalar(
-        "config.from_dict",
-        _k,
-        lambda v, k=_k: config.from_dict({"experiment": {k: v}}),
-        valid=_v,
-        domain=_dom,
-    )
-CASES.scalar(
-    "config.from_dict",
-    "accel_fraction",
-    lambda v: config.from_dict({"experiment": {"accel_fraction": v}}),
-    domain="positive",
-    extra={"above_half": (0.75, VALUE)},
-)
+    CASES.scalar(_FROM_DICT, _k, _toml("experiment", _k), valid=_v, domain=_dom)
+_above_half = {"above_half": (0.75, VALUE)}
+_fraction = _toml("experiment", "accel_fraction")
+CASES.scalar(_FROM_DICT, "accel_fraction", _fraction, domain="positive", extra=_above_half)
 for _k, _v in [("start", [0, 0, 0]), ("goal", [1, -1, 0])]:
-    CASES.vector(
-        "config.from_dict",
-        _k,
-        lambda v, k=_k: config.from_dict({"experiment": {k: v}}),
-        valid=_v,
-        skip=_TOML_SKIP,
-    )
-CASES.option("config.from_dict", "plant", lambda v: config.from_dict({"experiment": {"plant": v}}))
+    CASES.vector(_FROM_DICT, _k, _toml("experiment", _k), valid=_v, skip=_TOML_SKIP)
+CASES.option(_FROM_DICT, "plant", _toml("experiment", "plant"))
 CASES.emit(
     "config.from_dict",
     "profiles",
@@ -136,13 +94,7 @@ CASES.extra(
 )
 
 CASES.emit(
-    "config.load_config",
-    "path",
-    config.load_config,
-    {
-        "None": (None, TYPE),
-        "float": (1.5, TYPE),
-    },
+    "config.load_config", "path", config.load_config, {"None": (None, TYPE), "float": (1.5, TYPE)}
 )
 CASES.extra(
     "config.load_config",

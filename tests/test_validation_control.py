@@ -12,11 +12,25 @@ from typing import Any
 
 import numpy as np
 import pytest
-from validation_cases import HOLD, INF, NAN, SAME, SHAPE, TYPE, VALUE, Case, Cases, case_ids, check
+from validation_cases import (
+    HOLD,
+    INF,
+    NAN,
+    SAME,
+    SHAPE,
+    TYPE,
+    VALUE,
+    Case,
+    Cases,
+    case_ids,
+    check,
+    keyword,
+)
 
 from mecanum_adrc import Butterworth, Controller, Gains, Kinematics, Robot
 
 CASES = Cases()
+
 
 ZERO3 = [0.0, 0.0, 0.0]
 POS = [1.0, -1.0, 0.0]
@@ -156,7 +170,7 @@ BATCH_ROWS = np.tile(POS, (6, 1))
 _ROBOT = {"mass": "positive", "wheel_radius": "positive", "d1": "nonneg", "d2": "nonneg"}
 _ROBOT.update(platform_inertia="positive", wheel_inertia="positive")
 CASES.keywords("scalar", "Robot", Robot, {k: (1.0, dom) for k, dom in _ROBOT.items()})
-CASES.vector("Robot", "friction", lambda v: Robot(friction=v), valid=[2, 2, 1], domain="nonneg")
+CASES.vector("Robot", "friction", keyword(Robot, "friction"), valid=[2, 2, 1], domain="nonneg")
 CASES.extra("Robot", "d1", lambda v: Robot(d1=v, d2=0.0), {"d1_plus_d2_zero": (0.0, VALUE)})
 
 # Gains, Gains.from_bandwidth --------------------------------------------------------------
@@ -191,16 +205,16 @@ CASES.keywords("per_axis", "Gains.from_bandwidth", Gains.from_bandwidth, _BANDWI
 CASES.instance("Controller", "robot", lambda v: Controller(v), wrong=Gains())
 CASES.instance("Controller", "gains", lambda v: Controller(None, v), wrong=Robot())
 CASES.scalar("Controller", "dt", lambda v: Controller(None, G05, v), valid=1.0, domain="positive")
-CASES.extra("Controller", "dt", lambda v: Controller(dt=v), {"above_nyquist": (0.5, VALUE)})
+CASES.extra("Controller", "dt", keyword(Controller, "dt"), {"above_nyquist": (0.5, VALUE)})
 CASES.extra(
     "Controller",
     "cutoff",
     lambda v: Controller(gains=Gains(cutoff=v)),
     {"above_nyquist": (4000.0, VALUE)},
 )
-CASES.option("Controller", "observer", lambda v: Controller(observer=v))
-CASES.flag("Controller", "rejection", lambda v: Controller(rejection=v))
-CASES.flag("Controller", "strict", lambda v: Controller(strict=v))
+CASES.option("Controller", "observer", keyword(Controller, "observer"))
+CASES.flag("Controller", "rejection", keyword(Controller, "rejection"))
+CASES.flag("Controller", "strict", keyword(Controller, "strict"))
 # the fault policy: the same checks in the constructor and in set_policy
 _POLICY = {  # callable -> (build at a period dt, build with the default period, extra cases)
     "Controller": (
@@ -301,7 +315,7 @@ CASES.scalar("Controller.step_into", "t", lambda v: _step_into(ZERO3, POS, t=v),
 CASES.rows(
     "Controller.step_batch",
     "y",
-    lambda v: _batch(y=v),
+    keyword(_batch, "y"),
     valid=np.zeros((6, 3)),
     skip=("nan_element", "+inf_element", "-inf_element"),
 )
@@ -317,20 +331,20 @@ CASES.extra(
 CASES.rows(
     "Controller.step_batch",
     "pos_ref",
-    lambda v: _batch(pos=v),
+    keyword(_batch, "pos"),
     valid=BATCH_ROWS,
     extra={"fewer_rows": (BATCH_ROWS[:-1], SHAPE)},
 )
 CASES.rows(
     "Controller.step_batch",
     "vel_ref",
-    lambda v: _batch(vel=v),
+    keyword(_batch, "vel"),
     valid=BATCH_ROWS,
     required=False,
     extra={"more_rows": (np.tile(POS, (7, 1)), SHAPE)},
 )
 CASES.rows(
-    "Controller.step_batch", "acc_ref", lambda v: _batch(acc=v), valid=BATCH_ROWS, required=False
+    "Controller.step_batch", "acc_ref", keyword(_batch, "acc"), valid=BATCH_ROWS, required=False
 )
 
 # Controller.reset, set_gains, set_policy

@@ -24,7 +24,7 @@ CASES: list[Case] = [case for module in AREA.values() for case in module.CASES]
 
 def test_the_table_fixtures_are_valid() -> None:
     """The valid spellings the cases start from are accepted (else every case is moot)."""
-    control, runs = AREA["control"], AREA["runs"]
+    control, runs = AREA["control"], AREA["plants"]
     marked, snap = control.MARKED, control.SNAP
     np.testing.assert_array_equal(Controller.from_state(marked).snapshot(), marked)
     assert canon(Controller.from_state(snap)) == canon(Controller.from_state(snap.tolist()))

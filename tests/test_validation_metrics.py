@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from validation_cases import SHAPE, VALUE, Case, Cases, case_ids, check
+from validation_cases import SHAPE, VALUE, Case, Cases, case_ids, check, keyword
 
 from mecanum_adrc import metrics
 
@@ -26,6 +26,11 @@ M_SCALE = 10.0
 
 
 # metrics ----------------------------------------------------------------------------------
+
+
+def _fewer_columns(a: np.ndarray) -> dict:
+    """The class of a second signal with fewer axes than the first."""
+    return {"fewer_columns": (a[:, :2].copy(), SHAPE)}
 
 
 _M_SIG = {
@@ -84,7 +89,7 @@ for _name in ("rmse", "max_abs_error"):
         "ref",
         lambda v, f=_fn: f(M_Q, v),
         valid=M_REF,
-        extra={"fewer_columns": (M_REF[:, :2].copy(), SHAPE)},
+        extra=_fewer_columns(M_REF),
     )
 CASES.times(
     "metrics.rmse",
@@ -97,33 +102,18 @@ for _name in ("iae", "ise", "itae"):
     _fn = getattr(metrics, _name)
     CASES.times(f"metrics.{_name}", "t", lambda v, f=_fn: f(v, M_E), valid=M_T)
     CASES.signal(f"metrics.{_name}", "e", lambda v, f=_fn: f(M_T, v), valid=M_E)
-CASES.times(
-    "metrics.steady_state_error",
-    "t",
-    lambda v: metrics.steady_state_error(v, M_Q, M_GOAL),
-    valid=M_T,
-)
-CASES.signal(
-    "metrics.steady_state_error",
-    "y",
-    lambda v: metrics.steady_state_error(M_T, v, M_GOAL),
-    valid=M_Q,
-)
-CASES.setpoint(
-    "metrics.steady_state_error",
-    "goal",
-    lambda v: metrics.steady_state_error(M_T, M_Q, v),
-    valid=M_GOAL,
-)
+_SSE = "metrics.steady_state_error"
 
-CASES.scalar(
-    "metrics.steady_state_error",
-    "window",
-    lambda v: metrics.steady_state_error(M_T, M_Q, M_GOAL, window=v),
-    valid=5.0,
-    domain="positive",
-    extra={"longer_than_record": (100.0, VALUE)},
-)
+
+def _sse(t=M_T, y=M_Q, goal=M_GOAL, **kw):
+    return metrics.steady_state_error(t, y, goal, **kw)
+
+
+CASES.times(_SSE, "t", keyword(_sse, "t"), valid=M_T)
+CASES.signal(_SSE, "y", keyword(_sse, "y"), valid=M_Q)
+CASES.setpoint(_SSE, "goal", keyword(_sse, "goal"), valid=M_GOAL)
+_longer = {"longer_than_record": (100.0, VALUE)}
+CASES.scalar(_SSE, "window", keyword(_sse, "window"), valid=5.0, domain="positive", extra=_longer)
 CASES.signal(
     "metrics.peak_abs",
     "tau",
@@ -145,7 +135,7 @@ CASES.signal(
     "qdot",
     lambda v: metrics.mechanical_work(M_T, M_TAU, v),
     valid=M_QDOT,
-    extra={"fewer_columns": (M_QDOT[:, :2].copy(), SHAPE)},
+    extra=_fewer_columns(M_QDOT),
 )
 CASES.flag(
     "metrics.mechanical_work",
@@ -192,51 +182,42 @@ CASES.extra(
 )
 
 
+_SUMMARY = "metrics.summary"
+
+
 def _summary(t=M_T, q=M_Q, ref=M_REF, start=M_START, goal=M_GOAL, **kw):
     kw = {"tau": M_TAU, "qdot": M_QDOT, "scale": M_SCALE, **kw}
     return metrics.summary(t, q, ref, start, goal, **kw)
 
 
-CASES.times("metrics.summary", "t", lambda v: _summary(t=v), valid=M_T)
-CASES.signal("metrics.summary", "q", lambda v: _summary(q=v), valid=M_Q)
+CASES.times(_SUMMARY, "t", keyword(_summary, "t"), valid=M_T)
+CASES.signal(_SUMMARY, "q", keyword(_summary, "q"), valid=M_Q)
+CASES.signal(_SUMMARY, "ref", keyword(_summary, "ref"), valid=M_REF, extra=_fewer_columns(M_REF))
+CASES.setpoint(_SUMMARY, "start", keyword(_summary, "start"), valid=M_START)
+CASES.setpoint(_SUMMARY, "goal", keyword(_summary, "goal"), valid=M_GOAL)
 CASES.signal(
-    "metrics.summary",
-    "ref",
-    lambda v: _summary(ref=v),
-    valid=M_REF,
-    extra={"fewer_columns": (M_REF[:, :2].copy(), SHAPE)},
-)
-CASES.setpoint("metrics.summary", "start", lambda v: _summary(start=v), valid=M_START)
-CASES.setpoint("metrics.summary", "goal", lambda v: _summary(goal=v), valid=M_GOAL)
-CASES.signal(
-    "metrics.summary",
+    _SUMMARY,
     "tau",
-    lambda v: _summary(tau=v),
+    keyword(_summary, "tau"),
     valid=M_TAU,
     skip=("None",),
-    extra={"fewer_columns": (M_TAU[:, :2].copy(), SHAPE)},
+    extra=_fewer_columns(M_TAU),
 )
-CASES.signal("metrics.summary", "qdot", lambda v: _summary(qdot=v), valid=M_QDOT, skip=("None",))
+CASES.signal(_SUMMARY, "qdot", keyword(_summary, "qdot"), valid=M_QDOT, skip=("None",))
 CASES.per_axis(
-    "metrics.summary",
+    _SUMMARY,
     "scale",
-    lambda v: _summary(scale=v),
+    keyword(_summary, "scale"),
     valid=[10, 10, 10],
     domain="positive",
     skip=("-inf_element",),
     extra={"missing_for_held_axis": (None, VALUE)},
 )
 CASES.scalar(
-    "metrics.summary",
-    "band",
-    lambda v: _summary(band=v),
-    domain="positive",
-    extra={"one": (1.0, VALUE)},
+    _SUMMARY, "band", keyword(_summary, "band"), domain="positive", extra={"one": (1.0, VALUE)}
 )
-CASES.scalar(
-    "metrics.summary", "window", lambda v: _summary(window=v), valid=4.0, domain="positive"
-)
-CASES.scalar("metrics.summary", "atol", lambda v: _summary(atol=v), valid=0.0, domain="nonneg")
+CASES.scalar(_SUMMARY, "window", keyword(_summary, "window"), valid=4.0, domain="positive")
+CASES.scalar(_SUMMARY, "atol", keyword(_summary, "atol"), valid=0.0, domain="nonneg")
 
 
 @pytest.mark.parametrize("case", CASES, ids=case_ids(CASES))

@@ -15,6 +15,7 @@ from mecanum_adrc import Robot, profiles
 
 CASES = Cases()
 
+
 S0, G1 = [0.0, 0.0, 0.0], [2.0, -1.0, 1.0]
 
 

@@ -1,7 +1,7 @@
 """Shared machinery of the table-driven validation tests of the public API (``test_validation_*``).
 
-Every area file (``test_validation_control.py``, ``_plants``, ``_runs``, ``_profiles``,
-``_metrics``, ``_config``) builds its :class:`Cases`: each one public callable called with *one*
+Every area file (``test_validation_control.py``, ``_plants``, ``_profiles``, ``_metrics``,
+``_config``) builds its :class:`Cases`: each one public callable called with *one*
 argument replaced by a member of an invalid class (NaN, +inf, -inf, zero or negative where
 positivity is required, wrong length or dimension, wrong type, bool for a number, ...) or by an
 equivalent spelling that must be accepted (an int for a float, a non-contiguous array). Expected
@@ -58,7 +58,7 @@ NAN, INF = math.nan, math.inf
 VALUE, SHAPE, TYPE, SAME, HOLD = "value", "shape", "type", "same", "hold"
 
 #: The area files, ``test_validation_<area>.py``, each with its list ``CASES``.
-AREAS = ("control", "plants", "runs", "profiles", "metrics", "config")
+AREAS = ("control", "plants", "profiles", "metrics", "config")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -155,8 +155,27 @@ def vector_table(valid, domain, required, n=3, skip=()):
     return t
 
 
+def _array_table(v: np.ndarray, strided: np.ndarray, mask: np.ndarray, key: str) -> dict:
+    """The classes every array argument has: wrong types (a ``mask`` of bools, a dict with one
+    ``key``) and the accepted spellings (a ``strided`` view of ``v``, integers)."""
+    return {
+        "str": ("abc", TYPE),
+        "complex_array": (v + 1j, TYPE),
+        "object": (object(), TYPE),
+        "dict": ({key: 1.0}, TYPE),
+        "bool_array": (mask, TYPE),
+        "noncontig": (strided, SAME, v.copy()),
+        "int_array": (v.astype(np.int64), SAME, v.copy()),
+    }
+
+
 def _keyword(make: Callable[..., Any], name: str, value: Any) -> Any:
     return make(**{name: value})
+
+
+def keyword(make: Callable[..., Any], name: str) -> Callable[[Any], Any]:
+    """``v -> make(name=v)``: the build of a case that replaces one keyword argument."""
+    return partial(_keyword, make, name)
 
 
 class Cases(list):
@@ -177,8 +196,9 @@ class Cases(list):
         ``make``: ``table`` maps an argument to ``(valid value, domain)``; ``common`` goes to every
         call."""
         for name, (valid, domain) in table.items():
-            build = partial(_keyword, make, name)
-            getattr(self, kind)(cid, name, build, valid=valid, domain=domain, **common)
+            getattr(self, kind)(
+                cid, name, keyword(make, name), valid=valid, domain=domain, **common
+            )
 
     def scalar(
         self, cid, arg, build, *, valid=None, domain="finite", required=False, skip=(), extra=None
@@ -223,13 +243,7 @@ class Cases(list):
             "1d": (v[:, 0].copy(), SHAPE),
             "3d": (v[:, :, None].copy(), SHAPE),
             "empty": (np.zeros((0, 3)), SHAPE),
-            "str": ("abc", TYPE),
-            "complex_array": (v + 1j, TYPE),
-            "object": (object(), TYPE),
-            "dict": ({"x": 1.0}, TYPE),
-            "bool_array": (v != 0.0, TYPE),
-            "noncontig": (big[:, ::2], SAME, v.copy()),
-            "int_array": (v.astype(np.int64), SAME, v.copy()),
+            **_array_table(v, big[:, ::2], v != 0.0, "x"),
         }
         if required:
             t["None"] = (None, TYPE)
@@ -257,14 +271,8 @@ class Cases(list):
             "-inf_element": (at(-INF), VALUE),
             "3d": (v.reshape(v.shape[0], -1)[:, :, None], SHAPE),
             "wrong_length": (v[:-1].copy(), SHAPE),
-            "str": ("abc", TYPE),
-            "complex_array": (v + 1j, TYPE),
-            "object": (object(), TYPE),
-            "dict": ({"x": 1.0}, TYPE),
+            **_array_table(v, big[::2], v != 0.0, "x"),
             "None": (None, TYPE),
-            "bool_array": (v != 0.0, TYPE),
-            "noncontig": (big[::2], SAME, v.copy()),
-            "int_array": (v.astype(np.int64), SAME, v.copy()),
         }
         for k in skip:
             t.pop(k, None)
@@ -284,14 +292,8 @@ class Cases(list):
             "repeated": (np.r_[t[:1], t[:-1]], VALUE),
             "2d": (t[None, :].copy(), SHAPE),
             "wrong_length": (t[:-1].copy(), SHAPE),
-            "str": ("abc", TYPE),
-            "complex_array": (t + 1j, TYPE),
-            "object": (object(), TYPE),
-            "dict": ({"t": 1.0}, TYPE),
+            **_array_table(t, big[::2], t > 3, "t"),
             "None": (None, TYPE),
-            "bool_array": (t > 3, TYPE),
-            "noncontig": (big[::2], SAME, t.copy()),
-            "int_array": (t.astype(np.int64), SAME, t.copy()),
         }
         self.emit(cid, arg, build, {k: v for k, v in table.items() if k not in skip})
 

@@ -345,8 +345,7 @@ def cubic(start: Any, goal: Any, duration: float) -> Profile:
     Profile
         Of kind ``"cubic"``.
     """
-    p0, p1 = _pose(start, "start"), _pose(goal, "goal")
-    return Profile(p0, p1, scalings.CubicScaling(duration), kind="cubic")
+    return _timed(start, goal, scalings.CubicScaling, duration, "cubic")
 
 
 def quintic(start: Any, goal: Any, duration: float) -> Profile:
@@ -365,8 +364,15 @@ def quintic(start: Any, goal: Any, duration: float) -> Profile:
     Profile
         Of kind ``"quintic"``.
     """
+    return _timed(start, goal, scalings.QuinticScaling, duration, "quintic")
+
+
+def _timed(
+    start: Any, goal: Any, scaling: Callable[[Any], scalings.TimeScaling], duration: Any, kind: str
+) -> Profile:
+    """A profile on the scaling of a given duration (s); the poses are checked first."""
     p0, p1 = _pose(start, "start"), _pose(goal, "goal")
-    return Profile(p0, p1, scalings.QuinticScaling(duration), kind="quintic")
+    return Profile(p0, p1, scaling(duration), kind=kind)
 
 
 def jerk_limited(start: Any, goal: Any, *, v_max: Any, a_max: Any, j_max: Any) -> Profile:
