@@ -162,7 +162,7 @@ def run_comparison(config: Config | None = None, **plant_options: Any) -> Compar
             res = simulate(
                 controller, plant, pos, vel, acc, q0=exp.start, anti_windup=exp.anti_windup
             )
-            effort = {"tau": res.tau, "qdot": res.velocity}
+            effort: dict[str, Any] = {"tau": res.tau, "qdot": res.velocity}
             summ = metrics.summary(
                 res.time, res.pose, res.pos_ref, exp.start, exp.goal, **effort, scale=scale
             )

@@ -191,13 +191,13 @@ def monte_carlo(
     if chunk is None:
         chunk = trials if progress is None else max(1, math.ceil(trials / 50))
     pos, vel, acc = ref.position, ref.velocity, ref.acceleration
-    move = {"start": exp.start, "goal": exp.goal, "held_scale": scale}
+    move: dict[str, Any] = {"start": exp.start, "goal": exp.goal, "held_scale": scale}
     widths = dataclasses.asdict(rnd)  # mass, inertia, friction, motor, disturbance, noise
     parts: list[dict[str, np.ndarray]] = []
     done = 0
     while done < trials:
         n = min(chunk, trials - done)
-        run = {"trials": n, "seed": seed, "first": done, "threads": threads}
+        run: dict[str, Any] = {"trials": n, "seed": seed, "first": done, "threads": threads}
         parts.append(
             _core.monte_carlo_trials(controller, plant, pos, vel, acc, **move, **run, **widths)
         )

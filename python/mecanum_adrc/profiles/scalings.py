@@ -501,7 +501,7 @@ class JerkLimitedScaling(_Piecewise):
         self._times = JerkLimitedTimes(
             *(float(x) for x in segment_times(1.0, self._v, self._a, self._j))
         )
-        self._T = self._times.duration
+        self._T = float(self._times.duration)
         self._pieces = segment_pieces(1.0, self._times, self._j)
 
     @property
