@@ -1,6 +1,6 @@
 """Property tests: the Rust core agrees with the independent NumPy reference.
 
-``mecanum_adrc.reference`` is written from ``docs/model.md`` alone; these tests drive it and the
+``tests/reference.py`` is written from ``docs/model.md`` alone; these tests drive it and the
 compiled extension with the same random robots, gains, periods, references, disturbances, model
 errors, observers and integrators, and require agreement for every recorded quantity at every
 step.
@@ -36,11 +36,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import reference as ref
 from hypothesis import HealthCheck, assume, event, given, settings
 from hypothesis import strategies as st
+from strategies import finite, robots
 
 import mecanum_adrc as ma
-from mecanum_adrc import reference as ref
 
 RTOL = 1e-9
 
@@ -150,25 +151,9 @@ def assert_agree(
 # ------------------------------------------------------------------------------------------
 
 
-def finite(lo: float, hi: float) -> st.SearchStrategy[float]:
-    return st.floats(lo, hi, allow_nan=False, allow_infinity=False)
-
-
 def triple(lo: float, hi: float) -> st.SearchStrategy[tuple[float, float, float]]:
     return st.tuples(finite(lo, hi), finite(lo, hi), finite(lo, hi))
 
-
-robots = st.fixed_dictionaries(
-    {
-        "mass": finite(1.0, 50.0),
-        "wheel_radius": finite(0.02, 0.2),
-        "d1": finite(0.05, 0.5),
-        "d2": finite(0.05, 0.5),
-        "platform_inertia": finite(0.01, 5.0),
-        "wheel_inertia": finite(1e-6, 1e-3),
-        "friction": st.tuples(finite(0.0, 10.0), finite(0.0, 10.0), finite(0.0, 1.0)),
-    }
-)
 
 dts = finite(2e-4, 5e-3)
 observers = st.sampled_from(["implicit", "explicit"])

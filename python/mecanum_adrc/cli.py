@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import json
 import math
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from . import __version__
@@ -23,11 +24,17 @@ from .config import (
     PROFILE_ORDER,
     SENSORS,
     Config,
+    _finite_or_null,
     default_config,
     dump_config,
     load_config,
 )
 from .exceptions import MecanumAdrcError
+from .experiments import PAPER_TABLES, ComparisonResult, run_comparison
+from .labels import AXES, LABELS
+from .metrics import SUMMARY_UNITS
+from .montecarlo import Randomization, run_monte_carlo
+from .plotting import plot_comparison, plot_monte_carlo
 
 __all__ = ["main", "format_tables"]
 
@@ -184,12 +191,9 @@ def _table(title: str, rows: list[tuple[str, list[str]]], header: list[str]) -> 
     return "\n".join([title, head, "-" * len(head)] + [line(n, c) for n, c in rows])
 
 
-def format_tables(result) -> str:
+def format_tables(result: ComparisonResult) -> str:
     """The paper's Tables 2 and 3 (simulated, with the paper's hardware values in brackets) and
     the extra metrics, as text."""
-    from .experiments import AXES, LABELS, PAPER_TABLES
-    from .metrics import SUMMARY_UNITS
-
     kinds = list(result.runs)
     header = [LABELS[k] for k in kinds]
     blocks = []
@@ -239,9 +243,27 @@ def format_tables(result) -> str:
     return "\n\n".join(blocks)
 
 
-def _compare(args: argparse.Namespace) -> int:
-    from .experiments import run_comparison
+def _write(path: Path, text: str) -> None:
+    """Write ``text`` and a newline to ``path``, creating its folder."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text + "\n")
 
+
+def _finish(
+    args: argparse.Namespace, t0: float, label: str, plot: Callable[[Path], list[Path]]
+) -> int:
+    """Write the figures into ``--out`` (if given) with ``plot``, name them and the elapsed time
+    since ``t0`` (unless ``--quiet``); the exit status 0."""
+    if args.out is not None:
+        paths = plot(args.out)
+        if not args.quiet:
+            print(f"{label}: {', '.join(str(p) for p in paths)}")
+    if not args.quiet:
+        print(f"({time.perf_counter() - t0:.2f} s)")
+    return 0
+
+
+def _compare(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     cfg = load_config(args.config) if args.config else default_config()
     cfg = _apply_overrides(cfg, args)
@@ -256,27 +278,13 @@ def _compare(args: argparse.Namespace) -> int:
         print()
         print(format_tables(result))
     if args.json is not None:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(result.dumps() + "\n")
+        _write(args.json, result.dumps())
         if not args.quiet:
             print(f"\nnumbers: {args.json}")
-    if args.out is not None:
-        from .plotting import plot_comparison
-
-        paths = plot_comparison(result, args.out)
-        if not args.quiet:
-            print(f"figures: {', '.join(str(p) for p in paths)}")
-    if not args.quiet:
-        print(f"({time.perf_counter() - t0:.2f} s)")
-    return 0
+    return _finish(args, t0, "figures", lambda out: plot_comparison(result, out))
 
 
 def _montecarlo(args: argparse.Namespace) -> int:
-    import json
-
-    from .experiments import _finite_or_null
-    from .montecarlo import Randomization, run_monte_carlo
-
     t0 = time.perf_counter()
     cfg = load_config(args.config) if args.config else default_config()
     exp_kw = {k: getattr(args, k) for k in ("plant", "sensors") if getattr(args, k) is not None}
@@ -301,8 +309,6 @@ def _montecarlo(args: argparse.Namespace) -> int:
     summaries = {k: r.summary() for k, r in results.items()}
     if not args.quiet:
         kinds = list(results)
-        from .experiments import LABELS
-
         rows = []
         for col in ("overshoot_pct", "rmse", "max_abs_error", "final_error", "peak_abs_tau"):
             for a in ("x", "y", "theta"):
@@ -321,7 +327,6 @@ def _montecarlo(args: argparse.Namespace) -> int:
             )
         )
     if args.json is not None:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
         doc = {
             "schema": "mecanum-adrc/montecarlo/1",
             "trials": args.trials,
@@ -330,16 +335,8 @@ def _montecarlo(args: argparse.Namespace) -> int:
             "config": _finite_or_null(cfg.to_dict()),
             "summary": summaries,
         }
-        args.json.write_text(json.dumps(doc, indent=2) + "\n")
-    if args.out is not None:
-        from .plotting import plot_monte_carlo
-
-        path = plot_monte_carlo(results, args.out)
-        if not args.quiet:
-            print(f"figure: {path}")
-    if not args.quiet:
-        print(f"({time.perf_counter() - t0:.2f} s)")
-    return 0
+        _write(args.json, json.dumps(doc, indent=2))
+    return _finish(args, t0, "figure", lambda out: [plot_monte_carlo(results, out)])
 
 
 def _config(args: argparse.Namespace) -> int:
