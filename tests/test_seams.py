@@ -130,36 +130,86 @@ def test_busy_error_is_in_the_hierarchy() -> None:
     assert issubclass(BusyError, RuntimeError)
 
 
-def test_a_diverging_state_is_held_and_flagged_never_returned() -> None:
-    """Gains far outside the discrete stability region at dt = 1 ms: the state overflows; every
-    output stays finite (the last finite one is held), DIVERGED is set and sticky, and a reset
-    starts afresh."""
-    from mecanum_adrc import Gains, Status
+#: Index of the velocity estimate x2 in a snapshot (layout version 3: version, 9 robot, 18 gain,
+#: 3 option and 4 policy values, then x1, x2, ...; crates/adrc-core/src/control/snapshot.rs).
+X2 = slice(1 + 9 + 18 + 3 + 4 + 3, 1 + 9 + 18 + 3 + 4 + 6)
 
-    c = Controller(gains=Gains.from_bandwidth(wn=1500.0))
-    c.reset([0.0, 0.0, 0.0])
+
+def test_a_diverging_state_is_held_and_flagged_never_returned() -> None:
+    """A restored state near the top of the float range overflows in the first step: the output
+    stays finite (the last finite one is held), DIVERGED is set and sticky, and a reset starts
+    afresh."""
+    from mecanum_adrc import Status
+
+    snap = Controller().snapshot()
+    snap[X2] = 1.5e308
+    c = Controller.from_state(snap)
     target = [0.1, -0.1, 0.05]
-    flagged = None
-    for k in range(3000):
+    for k in range(50):
         tau = c.step(Z, target)
         assert np.all(np.isfinite(tau)), k
-        if c.status & Status.DIVERGED and flagged is None:
-            flagged = k
-    assert flagged is not None, "the run was expected to overflow at these gains"
-    assert c.status & Status.DIVERGED
-    held = c.step(Z, target)
-    np.testing.assert_array_equal(held, c.last_force)
+        assert c.status & Status.DIVERGED, k
+    np.testing.assert_array_equal(tau, c.last_force)
+    d = pickle.loads(pickle.dumps(c))  # the flag round-trips
+    assert d.status & Status.DIVERGED
     c.reset([0.0, 0.0, 0.0])
     assert c.status == 0
-    np.testing.assert_array_equal(Controller.from_state(c.snapshot()).snapshot(), c.snapshot())
-    assert np.all(np.isfinite(c.step(Z, target)))
+    tau = c.step(Z, target)
+    assert np.all(np.isfinite(tau)) and c.status == 0
+
+
+def test_gains_outside_the_discrete_stability_region_are_refused() -> None:
+    """The reproducer of the issue (wn = 1500 rad/s at 1 ms) is refused with the limit named,
+    at construction, in set_gains and in restore."""
+    from mecanum_adrc import Gains, InvalidParameterError
+
+    bad = Gains.from_bandwidth(wn=1500.0)
+    with pytest.raises(InvalidParameterError, match="stability region at dt = 0.001 s"):
+        Controller(gains=bad)
+    with pytest.raises(InvalidParameterError, match=r"largest stable K2 on x is (1999|2000)\.\d"):
+        Controller(gains=Gains(k2=2500.0))
+    c = Controller()
+    with pytest.raises(InvalidParameterError, match="stability region"):
+        c.set_gains(bad)
+    assert c.gains == Gains()
+    snap = c.snapshot()
+    snap[1 + 9 + 15 : 1 + 9 + 18] = 1e9  # k2
+    with pytest.raises(InvalidParameterError, match="stability region"):
+        Controller.from_state(snap)
+
+
+@pytest.mark.parametrize("observer", ["implicit", "explicit"])
+def test_both_sides_of_the_k2_boundary(observer: str) -> None:
+    """K2 dt = 2 is where the saturated regime's loop `x2 <- (1 - K2 dt) x2 + ...` turns
+    unstable (docs/model.md section 10). The issue's reproducer (a step towards a target with
+    the measurement held at 0): just inside, the force stays at the size of the first feedback
+    kick M K1 |e|; outside, the controller is refused, and the NumPy reference of the same
+    equations (tests/reference.py, which accepts any gains) diverges."""
+    import reference
+
+    from mecanum_adrc import Gains, InvalidParameterError, Robot
+
+    target = [0.1, -0.1, 0.05]
+    kick = float(np.max(Robot().inertia * 25.0 * np.abs(target)))  # M K1 |e|, N
+    limit = 2.0 / 1e-3
+    c = Controller(gains=Gains(k2=0.995 * limit), observer=observer)
+    c.reset([0.0, 0.0, 0.0])
+    peak = max(np.abs(c.step(Z, target)).max() for _ in range(3000))
+    assert peak <= 2.0 * kick
+    with pytest.raises(InvalidParameterError, match="stability region"):
+        Controller(gains=Gains(k2=1.005 * limit), observer=observer)
+    ref = reference.ReferenceController(None, {"k2": [1.15 * limit] * 3}, 1e-3, observer=observer)
+    ref.reset([0.0, 0.0, 0.0])
+    with np.errstate(all="ignore"):
+        taus = [ref.step([0.0, 0.0, 0.0], target, Z, Z) for _ in range(3000)]
+    assert not np.all(np.isfinite(taus[-1])) or np.abs(taus[-1]).max() > 1e6 * kick
 
 
 def test_every_state_a_running_controller_reaches_round_trips() -> None:
     """High gains and a far reference drive the last force beyond 1e12 N: it still pickles."""
     from mecanum_adrc import Gains
 
-    c = Controller(gains=Gains(k1=1e4))
+    c = Controller(gains=Gains(k1=1e4, k2=200.0))
     c.step([0.0, 0.0, 0.0], [1e9, 0.0, 0.0])
     assert np.abs(c.last_force).max() > 1e12
     d = pickle.loads(pickle.dumps(c))

@@ -62,7 +62,8 @@ CASES.vector(_FROM_DICT, "friction", _friction, valid=[2, 2, 1], domain="nonneg"
 _cutoff = _toml("gains", "cutoff")
 _positive = {"domain": "positive", "skip": _TOML_SKIP}
 CASES.per_axis(_FROM_DICT, "cutoff", _cutoff, valid=[10, 20, 30], **_positive)
-_dt = _toml("controller", "dt", gains={"cutoff": 0.5})
+_slow = {"cutoff": 0.5, "c1": 0.5, "c2": 0.05, "c3": 0.5, "k1": 0.01, "k2": 0.2}  # stable at 1 s
+_dt = _toml("controller", "dt", gains=_slow)
 CASES.scalar(_FROM_DICT, "dt", _dt, valid=1.0, domain="positive")
 CASES.option(_FROM_DICT, "observer", _toml("controller", "observer"))
 CASES.flag(_FROM_DICT, "rejection", _toml("controller", "rejection"))

@@ -34,8 +34,9 @@ CASES = Cases()
 
 ZERO3 = [0.0, 0.0, 0.0]
 POS = [1.0, -1.0, 0.0]
-#: Gains with a cut-off low enough that integer periods (1 s, 2 s) are below Nyquist.
-G05 = Gains(cutoff=0.5)
+#: Gains for periods of 1-2 s: a cut-off below Nyquist and a loop inside the discrete stability
+# region there (K2 dt < 2, docs/model.md section 10).
+G05 = Gains(cutoff=0.5, c1=0.5, c2=0.05, c3=0.5, k1=0.01, k2=0.2)
 
 
 def _ctrl(**kw) -> Controller:

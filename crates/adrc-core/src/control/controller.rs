@@ -8,6 +8,7 @@ use super::gains::{ControllerOptions, Gains};
 use super::kernel::{self, axes, lanes, Coeffs, Inputs, State};
 use super::observer::ObserverKind;
 use super::shaping::Shaper;
+use super::stability;
 use crate::error::{finite, period, within, AdrcError, Result, MAX_SIGNAL};
 use crate::model::Robot;
 
@@ -42,6 +43,7 @@ impl Controller {
     pub fn new(robot: Robot, gains: Gains, options: ControllerOptions) -> Result<Self> {
         let dt = period("dt", options.dt)?;
         let policy = FaultPolicy::for_period(dt);
+        stability::check(&robot, &gains, dt, options.observer, options.rejection)?;
         let coeffs = Coeffs::new(&robot, &gains, dt, options.rejection)?;
         policy.validate(dt, gains.cutoff.max())?;
         Ok(Self {
@@ -109,6 +111,13 @@ impl Controller {
     pub fn set_gains(&mut self, gains: Gains) -> Result<()> {
         let dt = self.options.dt;
         let coeffs = Coeffs::new(&self.robot, &gains, dt, self.options.rejection)?;
+        stability::check(
+            &self.robot,
+            &gains,
+            dt,
+            self.options.observer,
+            self.options.rejection,
+        )?;
         self.policy.validate(dt, gains.cutoff.max())?;
         let m_c3 = coeffs.mc3;
         let z = Vector3::from_fn(|i, _| {
@@ -253,10 +262,18 @@ impl Controller {
             &Inputs { y, p, v, a },
         );
         let t = &self.state.tau;
-        if !(t[0].is_finite() && t[1].is_finite() && t[2].is_finite()) {
-            self.state.tau = held;
-            self.status |= status::DIVERGED;
+        // x * 0 is 0 for every finite x and NaN for inf and NaN: one compare for three lanes.
+        if t[0] * 0.0 + t[1] * 0.0 + t[2] * 0.0 != 0.0 {
+            self.diverged(held);
         }
+    }
+
+    /// The kernel produced a non-finite force: hold the last finite one and flag it.
+    #[cold]
+    #[inline(never)]
+    fn diverged(&mut self, held: kernel::Lanes) {
+        self.state.tau = held;
+        self.status |= status::DIVERGED;
     }
 
     /// After the kernel: shaping, and the prediction recomputed when the output was changed

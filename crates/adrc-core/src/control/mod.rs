@@ -12,6 +12,7 @@ mod kernel;
 pub mod observer;
 pub mod shaping;
 pub mod snapshot;
+pub mod stability;
 
 use nalgebra::Vector3;
 

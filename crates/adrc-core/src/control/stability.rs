@@ -1,0 +1,341 @@
+//! Discrete-time stability of the closed loop at the control period (`docs/model.md`,
+//! section 10): gains that validation accepts must not make the controller diverge.
+//!
+//! Per axis, the loop of the nominal plant (eq. 9 with the model's M and mu, exact zero-order
+//! hold), the observer (either form) and the law (eq. 17, references zero) is linear in each of
+//! the observer's regimes:
+//!
+//! - **saturated** (`|w| > h`, and every step of the explicit form): the sign term is `+-1`, a
+//!   bounded input, and the filter, driven by it, is a stable filter of a bounded signal (its
+//!   cut-off is below Nyquist): neither is part of the linear loop;
+//! - **sliding** (implicit form, `|w| <= h`): `e = 0` and `s = w / h` is a linear function of the
+//!   state, so the filter and the disturbance rejection are part of the loop.
+//!
+//! Each regime's one-period map is built column by column by applying the discrete update rules
+//! to unit vectors; the gains are accepted when every regime's spectral radius is at most
+//! `1 + MARGINAL` (marginal poles on the unit circle, e.g. no position feedback, stay allowed).
+//! That each regime is stable is necessary for the switched loop; it is the condition checked.
+
+use nalgebra::DMatrix;
+
+use super::butterworth::Biquad;
+use super::gains::Gains;
+use super::observer::ObserverKind;
+use crate::error::{AdrcError, Result};
+use crate::model::Robot;
+
+/// Spectral radii up to `1 + MARGINAL` count as stable (rounding of poles on the unit circle).
+pub const MARGINAL: f64 = 1e-6;
+
+/// The constants of one axis.
+#[derive(Debug, Clone, Copy)]
+struct Axis {
+    m: f64,
+    mu: f64,
+    c1: f64,
+    c2: f64,
+    c3: f64,
+    k1: f64,
+    k2: f64,
+    q: Biquad,
+    dt: f64,
+    rejection: bool,
+}
+
+/// Exact zero-order-hold discretization of `M qdd + mu qd = tau` over `dt`:
+/// `q' = q + alpha qd + beta tau`, `qd' = phi qd + gamma tau`.
+fn zoh(m: f64, mu: f64, dt: f64) -> (f64, f64, f64, f64) {
+    let a = mu / m;
+    if a * dt < 1e-9 {
+        // Series to second order (friction negligible over one period).
+        return (1.0 - a * dt, dt, dt * dt / (2.0 * m), dt / m);
+    }
+    let e = (-a * dt).exp();
+    let one_minus = -(-a * dt).exp_m1();
+    (
+        e,
+        one_minus / a,
+        dt / mu - one_minus / (a * mu),
+        one_minus / mu,
+    )
+}
+
+impl Axis {
+    /// The law with zero references and a saturated (bounded, so left out) disturbance
+    /// estimate: `tau = (mu - M K2) x2 - M K1 y`.
+    fn law(&self, x2: f64, y: f64) -> f64 {
+        (self.mu - self.m * self.k2) * x2 - self.m * self.k1 * y
+    }
+
+    /// Implicit form, saturated: state `(q, qd, x1, x2, tau_prev)`.
+    fn implicit_saturated(&self, v: &[f64; 5]) -> [f64; 5] {
+        let [q, qd, x1, x2, tp] = *v;
+        let (phi, alpha, beta, gamma) = zoh(self.m, self.mu, self.dt);
+        let (dt, b) = (self.dt, 1.0 / self.m);
+        let g = 1.0 + self.mu * b * dt;
+        let big_a = 1.0 + self.c1 * dt + self.c2 * dt * dt / g;
+        let w = q - x1 - dt * (x2 + dt * b * tp) / g;
+        let e = w / big_a;
+        let x2n = (x2 + dt * (b * tp + self.c2 * e)) / g;
+        let tau = self.law(x2n, q);
+        [
+            q + alpha * qd + beta * tau,
+            phi * qd + gamma * tau,
+            q - e,
+            x2n,
+            tau,
+        ]
+    }
+
+    /// Implicit form, sliding: state `(q, qd, x1, x2, tau_prev, z1, z2)`, the filter in units
+    /// of `C3 s` (a scaling of its states, which leaves the eigenvalues as they are): with
+    /// `s = w / h` and `h = C3 dt² / g`, `C3 s = w g / dt²` whatever C3 (no underflow for a tiny
+    /// C3), and the rejection term `M C3 yf` is `M` times the filtered `C3 s`.
+    fn implicit_sliding(&self, v: &[f64; 7]) -> [f64; 7] {
+        let [q, qd, x1, x2, tp, z1, z2] = *v;
+        let (phi, alpha, beta, gamma) = zoh(self.m, self.mu, self.dt);
+        let (dt, b) = (self.dt, 1.0 / self.m);
+        let g = 1.0 + self.mu * b * dt;
+        let w = q - x1 - dt * (x2 + dt * b * tp) / g;
+        let u = w * g / (dt * dt);
+        let x2n = (x2 + dt * (b * tp + u)) / g;
+        let f = &self.q;
+        let uf = f.b0 * u + z1;
+        let rej = if self.rejection { self.m } else { 0.0 };
+        let tau = (self.mu - self.m * self.k2) * x2n - self.m * self.k1 * q - rej * uf;
+        [
+            q + alpha * qd + beta * tau,
+            phi * qd + gamma * tau,
+            q,
+            x2n,
+            tau,
+            f.b1 * u - f.a1 * uf + z2,
+            f.b2 * u - f.a2 * uf,
+        ]
+    }
+
+    /// Explicit form: state `(q, qd, x1, x2, e_prev, tau_prev)`.
+    fn explicit(&self, v: &[f64; 6]) -> [f64; 6] {
+        let [q, qd, x1, x2, ep, tp] = *v;
+        let (phi, alpha, beta, gamma) = zoh(self.m, self.mu, self.dt);
+        let (dt, b) = (self.dt, 1.0 / self.m);
+        let x1n = x1 + dt * (x2 + self.c1 * ep);
+        let x2n = x2 + dt * (b * (-self.mu * x2 + tp) + self.c2 * ep);
+        let tau = self.law(x2n, q);
+        [
+            q + alpha * qd + beta * tau,
+            phi * qd + gamma * tau,
+            x1n,
+            x2n,
+            q - x1n,
+            tau,
+        ]
+    }
+}
+
+/// Spectral radius of the linear map `f` on `N` states (built on unit vectors). Runs at
+/// construction only (a small matrix on the heap), never per step.
+fn radius<const N: usize>(f: impl Fn(&[f64; N]) -> [f64; N]) -> f64 {
+    let mut a = DMatrix::<f64>::zeros(N, N);
+    for j in 0..N {
+        let mut e = [0.0; N];
+        e[j] = 1.0;
+        for (i, x) in f(&e).iter().enumerate() {
+            a[(i, j)] = *x;
+        }
+    }
+    if !a.iter().all(|x| x.is_finite()) {
+        return f64::INFINITY;
+    }
+    a.complex_eigenvalues()
+        .iter()
+        .map(|z| z.norm())
+        .fold(
+            0.0,
+            |r, x| if x.is_nan() { f64::INFINITY } else { r.max(x) },
+        )
+}
+
+/// Per axis, the largest spectral radius over the observer's regimes of the closed loop of
+/// `robot`'s nominal model with `gains` at period `dt`.
+///
+/// # Errors
+/// A cut-off at or above Nyquist (as [`Biquad::butterworth`]).
+pub fn spectral_radius(
+    robot: &Robot,
+    gains: &Gains,
+    dt: f64,
+    observer: ObserverKind,
+    rejection: bool,
+) -> Result<[f64; 3]> {
+    let (m, mu) = (robot.inertia(), robot.friction());
+    let mut out = [0.0; 3];
+    for (i, r) in out.iter_mut().enumerate() {
+        let o = &gains.observer;
+        let ax = Axis {
+            m: m[i],
+            mu: mu[i],
+            c1: o.c1[i],
+            c2: o.c2[i],
+            c3: o.c3[i],
+            k1: gains.k1[i],
+            k2: gains.k2[i],
+            q: Biquad::butterworth(gains.cutoff[i], dt)?,
+            dt,
+            rejection,
+        };
+        *r = match observer {
+            ObserverKind::Explicit => radius(|v| ax.explicit(v)),
+            ObserverKind::Implicit => {
+                let sat = radius(|v| ax.implicit_saturated(v));
+                // With C3 = 0 there is no sliding regime.
+                if ax.c3 > 0.0 {
+                    sat.max(radius(|v| ax.implicit_sliding(v)))
+                } else {
+                    sat
+                }
+            }
+        };
+    }
+    Ok(out)
+}
+
+/// Refuses gains whose closed loop is unstable at `dt` (module documentation), naming the axis,
+/// the spectral radius and the largest stable K2 for the other gains.
+///
+/// # Errors
+/// [`AdrcError::OutOfRange`] naming `gains`.
+pub fn check(
+    robot: &Robot,
+    gains: &Gains,
+    dt: f64,
+    observer: ObserverKind,
+    rejection: bool,
+) -> Result<()> {
+    let rho = spectral_radius(robot, gains, dt, observer, rejection)?;
+    let Some(i) = (0..3).find(|&i| !(rho[i] <= 1.0 + MARGINAL)) else {
+        return Ok(());
+    };
+    let axis = ["x", "y", "theta"][i];
+    let stable = |k2: f64| {
+        let mut g = *gains;
+        g.k2[i] = k2;
+        spectral_radius(robot, &g, dt, observer, rejection)
+            .map(|r| r[i] <= 1.0 + MARGINAL)
+            .unwrap_or(false)
+    };
+    // A stable K2 below the given one (halving), then bisection to the boundary.
+    let mut lo = gains.k2[i];
+    let found = (0..60).any(|_| {
+        lo *= 0.5;
+        stable(lo)
+    });
+    let hint = if found {
+        let mut hi = gains.k2[i];
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if stable(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        format!(
+            "with these K1, C1, C2, C3 and cut-off the largest stable K2 on {axis} is {lo:.1} 1/s \
+             (about 2 / dt = {:.1})",
+            2.0 / dt
+        )
+    } else {
+        let explicit_c1 = if observer == ObserverKind::Explicit {
+            format!(
+                " (the explicit observer needs C1 dt < 2, here {:.3})",
+                gains.observer.c1[i] * dt
+            )
+        } else {
+            String::new()
+        };
+        format!(
+            "unstable on {axis} at every K2 below the given one: lower K1, C1 or C2, or shorten \
+             dt{explicit_c1}"
+        )
+    };
+    Err(AdrcError::OutOfRange {
+        name: "gains",
+        expected: format!(
+            "inside the discrete stability region at dt = {dt} s (closed-loop spectral radius <= 1; docs/model.md section 10); {hint}"
+        ),
+        value: rho[i],
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn radius_with_k2(k2: f64, kind: ObserverKind) -> f64 {
+        let g = Gains {
+            k2: nalgebra::Vector3::repeat(k2),
+            ..Gains::paper()
+        };
+        spectral_radius(&Robot::paper(), &g, 1e-3, kind, true).unwrap()[0]
+    }
+
+    /// The velocity loop `e2' = (1 - K2 dt) e2` (+ O(K1 dt²)) is stable for `K2 dt < 2`.
+    #[test]
+    fn boundary_is_k2_dt_two() {
+        for kind in [ObserverKind::Implicit, ObserverKind::Explicit] {
+            assert!(radius_with_k2(1990.0, kind) < 1.0, "{kind:?}");
+            assert!(radius_with_k2(2010.0, kind) > 1.0 + 1e-3, "{kind:?}");
+        }
+        assert!(check(
+            &Robot::paper(),
+            &Gains::paper(),
+            1e-3,
+            ObserverKind::Implicit,
+            true
+        )
+        .is_ok());
+    }
+
+    /// Forward Euler on the observer alone needs `C1 dt < 2`.
+    #[test]
+    fn explicit_observer_needs_c1_dt_below_two() {
+        let mut g = Gains::paper();
+        g.observer.c1 = nalgebra::Vector3::repeat(2500.0);
+        let r = spectral_radius(&Robot::paper(), &g, 1e-3, ObserverKind::Explicit, true).unwrap();
+        assert!(r[0] > 1.0);
+        let e = check(&Robot::paper(), &g, 1e-3, ObserverKind::Explicit, true).unwrap_err();
+        assert!(e.to_string().contains("C1 dt < 2"), "{e}");
+        // The implicit form is unconditionally stable in C1.
+        assert!(check(&Robot::paper(), &g, 1e-3, ObserverKind::Implicit, true).is_ok());
+    }
+
+    #[test]
+    fn message_names_the_limit() {
+        let g = Gains {
+            k2: nalgebra::Vector3::repeat(2500.0),
+            ..Gains::paper()
+        };
+        let e = check(&Robot::paper(), &g, 1e-3, ObserverKind::Implicit, true).unwrap_err();
+        let s = e.to_string();
+        assert!(
+            s.contains("largest stable K2 on x is 2000")
+                || s.contains("largest stable K2 on x is 1999"),
+            "{s}"
+        );
+    }
+
+    /// No position feedback leaves poles on the unit circle (the plant's integrator): marginal,
+    /// accepted.
+    #[test]
+    fn marginal_poles_are_accepted() {
+        let g = Gains {
+            k1: nalgebra::Vector3::zeros(),
+            k2: nalgebra::Vector3::zeros(),
+            ..Gains::paper()
+        };
+        let r = spectral_radius(&Robot::paper(), &g, 1e-3, ObserverKind::Implicit, true).unwrap();
+        assert!(r.iter().all(|x| (x - 1.0).abs() < MARGINAL), "{r:?}");
+        assert!(check(&Robot::paper(), &g, 1e-3, ObserverKind::Implicit, true).is_ok());
+    }
+}
