@@ -3,11 +3,14 @@
 //!
 //! Both observer forms, each in the kernel's AVX copy (where the CPU has AVX) and its portable
 //! copy, and a "floor": the same implicit step hand-written on plain `[f64; 3]` arrays in the
-//! textbook (unfolded) form of `docs/model.md`.
+//! textbook (unfolded) form of `docs/model.md`; and the baselines, the linear ADRC and the PID.
 
 use std::hint::black_box;
 
-use adrc_core::{Controller, ControllerOptions, Gains, ObserverKind, Robot};
+use adrc_core::{
+    Control, Controller, ControllerOptions, Gains, LinearAdrc, LinearGains, ObserverKind, Pid,
+    PidGains, Robot,
+};
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector3;
 
@@ -132,6 +135,37 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             k = (k + 1) & 4095;
             black_box(floor.step(black_box(&ys_arr[k]), &t, &zz, &zz))
+        })
+    });
+    // The baselines behind the same trait (docs/model.md section 11).
+    let mut ladrc = LinearAdrc::new(
+        &robot,
+        LinearGains::new([200.0; 3], [20.0; 3]).unwrap(),
+        common::DT,
+    )
+    .unwrap();
+    group.bench_function("linear_adrc", |b| {
+        b.iter(|| {
+            k = (k + 1) & 4095;
+            black_box(Control::step(
+                &mut ladrc,
+                black_box(&ys[k]),
+                &target,
+                &z,
+                &z,
+            ))
+        })
+    });
+    let mut pid = Pid::new(
+        &robot,
+        PidGains::from_bandwidth([20.0; 3], 10.0).unwrap(),
+        common::DT,
+    )
+    .unwrap();
+    group.bench_function("pid", |b| {
+        b.iter(|| {
+            k = (k + 1) & 4095;
+            black_box(Control::step(&mut pid, black_box(&ys[k]), &target, &z, &z))
         })
     });
     group.finish();

@@ -102,48 +102,52 @@ pub fn period(name: &'static str, dt: f64) -> Result<f64> {
     within(name, dt, DT_RANGE.0, DT_RANGE.1, "s")
 }
 
-/// A pose, velocity or acceleration (m, rad, s): finite and within [`MAX_SIGNAL`] per axis.
+/// `N` values, each finite and within `max` in magnitude (`unit` for the message).
 ///
 /// # Errors
 /// [`AdrcError::NonFinite`] or [`AdrcError::OutOfRange`] naming the argument.
+pub fn bounded<const N: usize>(
+    name: &'static str,
+    v: &[f64; N],
+    max: f64,
+    unit: &str,
+) -> Result<nalgebra::SVector<f64, N>> {
+    for &x in v {
+        within(name, x, -max, max, unit)?;
+    }
+    Ok((*v).into())
+}
+
+/// A pose, velocity or acceleration (m, rad, s): within [`MAX_SIGNAL`] per axis.
+///
+/// # Errors
+/// As [`bounded`].
 pub fn signal3(name: &'static str, v: &[f64; 3]) -> Result<nalgebra::Vector3<f64>> {
-    for &x in v {
-        within(name, x, -MAX_SIGNAL, MAX_SIGNAL, "(m, rad, s)")?;
-    }
-    Ok((*v).into())
+    bounded(name, v, MAX_SIGNAL, "(m, rad, s)")
 }
 
-/// A generalized force (N, N, N m): finite and within [`MAX_GAIN`] per axis.
+/// A generalized force (N, N, N m): within [`MAX_GAIN`] per axis.
 ///
 /// # Errors
-/// [`AdrcError::NonFinite`] or [`AdrcError::OutOfRange`] naming the argument.
+/// As [`bounded`].
 pub fn force3(name: &'static str, v: &[f64; 3]) -> Result<nalgebra::Vector3<f64>> {
-    for &x in v {
-        within(name, x, -MAX_GAIN, MAX_GAIN, "(N, N, N m)")?;
-    }
-    Ok((*v).into())
+    bounded(name, v, MAX_GAIN, "(N, N, N m)")
 }
 
-/// Four wheel rates (rad/s): finite and within [`MAX_SIGNAL`] each.
+/// Four wheel rates (rad/s): within [`MAX_SIGNAL`] each.
 ///
 /// # Errors
-/// [`AdrcError::NonFinite`] or [`AdrcError::OutOfRange`] naming the argument.
+/// As [`bounded`].
 pub fn signal4(name: &'static str, v: &[f64; 4]) -> Result<nalgebra::Vector4<f64>> {
-    for &x in v {
-        within(name, x, -MAX_SIGNAL, MAX_SIGNAL, "(rad/s)")?;
-    }
-    Ok((*v).into())
+    bounded(name, v, MAX_SIGNAL, "(rad/s)")
 }
 
-/// Four wheel torques (N m): finite and within [`MAX_GAIN`] each.
+/// Four wheel torques (N m): within [`MAX_GAIN`] each.
 ///
 /// # Errors
-/// [`AdrcError::NonFinite`] or [`AdrcError::OutOfRange`] naming the argument.
+/// As [`bounded`].
 pub fn force4(name: &'static str, v: &[f64; 4]) -> Result<nalgebra::Vector4<f64>> {
-    for &x in v {
-        within(name, x, -MAX_GAIN, MAX_GAIN, "(N m)")?;
-    }
-    Ok((*v).into())
+    bounded(name, v, MAX_GAIN, "(N m)")
 }
 
 /// Applies `check` to each component of a 3-vector.

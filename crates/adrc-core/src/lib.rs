@@ -37,7 +37,7 @@ pub mod sim;
 
 pub use control::{
     status, Biquad, Butterworth3, Control, Controller, ControllerOptions, FaultPolicy, Gains,
-    Observer, ObserverGains, ObserverKind, Shaper,
+    LinearAdrc, LinearGains, Observer, ObserverGains, ObserverKind, Pid, PidGains, Shaper,
 };
 pub use error::{AdrcError, Result};
 pub use model::{

@@ -2,14 +2,17 @@
 //! trait. The paper's ADRC ([`Controller`]) is built from the extended state observer
 //! ([`observer`], eq. 13), the Butterworth disturbance filter ([`butterworth`], eq. 15) and the
 //! corrected law of eq. 17, fused into one per-period kernel; with its fault policy, actuator
-//! shaping and snapshots. A new controller is one file here implementing [`Control`].
+//! shaping and snapshots. The baselines are one file each: a linear ADRC ([`ladrc`], current-form
+//! linear ESO) and a PID ([`pid`]). A new controller is one file here implementing [`Control`].
 
 pub mod butterworth;
 pub mod controller;
 pub mod faults;
 pub mod gains;
 mod kernel;
+pub mod ladrc;
 pub mod observer;
+pub mod pid;
 pub mod shaping;
 pub mod snapshot;
 pub mod stability;
@@ -20,7 +23,9 @@ pub use butterworth::{Biquad, Butterworth3};
 pub use controller::Controller;
 pub use faults::{status, FaultPolicy};
 pub use gains::{ControllerOptions, Gains};
+pub use ladrc::{LinearAdrc, LinearGains};
 pub use observer::{Observer, ObserverGains, ObserverKind};
+pub use pid::{Pid, PidGains};
 pub use shaping::Shaper;
 
 /// A controller the closed loop can drive: measured pose and reference in, generalized force out,

@@ -213,7 +213,8 @@ pub fn check(
     rejection: bool,
 ) -> Result<()> {
     let rho = spectral_radius(robot, gains, dt, observer, rejection)?;
-    let Some(i) = (0..3).find(|&i| !(rho[i] <= 1.0 + MARGINAL)) else {
+    // NaN radii count as unstable.
+    let Some(i) = (0..3).find(|&i| rho[i].is_nan() || rho[i] > 1.0 + MARGINAL) else {
         return Ok(());
     };
     let axis = ["x", "y", "theta"][i];
