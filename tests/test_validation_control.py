@@ -27,7 +27,7 @@ from validation_cases import (
     keyword,
 )
 
-from mecanum_adrc import Butterworth, Controller, Gains, Kinematics, Robot
+from mecanum_adrc import Butterworth, Controller, Gains, Kinematics, LinearAdrc, Pid, Robot
 
 CASES = Cases()
 
@@ -473,6 +473,63 @@ CASES.vector(
     "u",
     lambda v: Butterworth([10.0, 20.0, 30.0], 1e-3).step(v),
     valid=[1, -1, 2],
+    required=True,
+)
+
+
+# The baselines: LinearAdrc and Pid --------------------------------------------------------
+CASES.per_axis(
+    "LinearAdrc",
+    "observer_bandwidth",
+    lambda v: LinearAdrc(observer_bandwidth=v, controller_bandwidth=10.0),
+    valid=[100, 150, 200],
+    domain="positive",
+    required=True,
+    extra={"above_nyquist": (4000.0, VALUE)},
+)
+CASES.per_axis(
+    "LinearAdrc",
+    "controller_bandwidth",
+    lambda v: LinearAdrc(observer_bandwidth=100.0, controller_bandwidth=v),
+    valid=[10, 15, 20],
+    domain="positive",
+    required=True,
+)
+CASES.scalar(
+    "LinearAdrc",
+    "dt",
+    lambda v: LinearAdrc(observer_bandwidth=0.1, controller_bandwidth=0.1, dt=v),
+    valid=1.0,
+    domain="positive",
+)
+CASES.vector(
+    "LinearAdrc.step",
+    "y",
+    lambda v: LinearAdrc(observer_bandwidth=100.0, controller_bandwidth=10.0).step(v, POS),
+    valid=[0.1, -0.1, 0.0],
+    required=True,
+)
+CASES.per_axis(
+    "Pid",
+    "bandwidth",
+    lambda v: Pid(bandwidth=v),
+    valid=[5, 10, 20],
+    domain="positive",
+    required=True,
+    extra={"kd_above_2_over_dt": (1000.0, VALUE)},
+)
+CASES.scalar(
+    "Pid",
+    "filter_ratio",
+    lambda v: Pid(bandwidth=10.0, filter_ratio=v),
+    valid=8.0,
+    domain="positive",
+)
+CASES.vector(
+    "Pid.step",
+    "y",
+    lambda v: Pid(bandwidth=10.0).step(v, POS),
+    valid=[0.1, -0.1, 0.0],
     required=True,
 )
 

@@ -172,6 +172,102 @@ class Gains:
     def __eq__(self, value: object, /) -> bool: ...
     def __reduce__(self) -> tuple[object, tuple[()], None]: ...
 
+class _Baseline:
+    """Methods of the baseline controllers (stub-only base; at run time each class has them)."""
+
+    def step(
+        self,
+        y: _Vec,
+        pos_ref: _Vec,
+        vel_ref: _Vec | None = (0.0, 0.0, 0.0),
+        acc_ref: _Vec | None = (0.0, 0.0, 0.0),
+    ) -> _F:
+        """One control period: measured pose ``y`` (m, m, rad), reference position, velocity
+        and acceleration; returns tau (N, N, N m), world frame. A non-finite or out-of-range
+        measurement is refused (InvalidParameterError): these controllers have no fault policy."""
+    def reset(self, y0: _Vec | None = (0.0, 0.0, 0.0), v0: _Vec | None = (0.0, 0.0, 0.0)) -> None:
+        """Starts from pose ``y0`` (m, m, rad) moving at ``v0`` (m/s, m/s, rad/s)."""
+    def set_applied_force(self, tau: _Vec) -> None:
+        """The force actually applied over the period the last step started (N, N, N m)."""
+    @property
+    def dt(self) -> float:
+        """Control period (s)."""
+    @property
+    def x1_hat(self) -> _F:
+        """Position estimate (m, m, rad)."""
+    @property
+    def x2_hat(self) -> _F:
+        """Velocity estimate (m/s, m/s, rad/s)."""
+    @property
+    def disturbance(self) -> _F:
+        """Disturbance estimate (N, N, N m)."""
+
+@final
+class LinearAdrc(_Baseline):
+    """Linear ADRC: a current-form linear extended state observer (poles of the estimation error
+    at ``exp(-observer_bandwidth dt)``) and the law ``tau = M (kp e + kd e' + r'' - z3)`` with
+    ``kp = wc^2``, ``kd = 2 wc`` (docs/model.md section 11).
+
+    Parameters
+    ----------
+    robot : Robot, optional
+        The model (``b0 = 1 / M``); default the paper's.
+    observer_bandwidth : float or sequence of 3
+        w_o (rad/s), below pi / dt.
+    controller_bandwidth : float or sequence of 3
+        w_c (rad/s), below pi / dt.
+    dt : float
+        Control period (s).
+    """
+
+    def __new__(
+        cls,
+        robot: Robot | None = None,
+        *,
+        observer_bandwidth: _PerAxis,
+        controller_bandwidth: _PerAxis,
+        dt: float | None = 0.001,
+    ) -> LinearAdrc: ...
+    @property
+    def observer_bandwidth(self) -> _F:
+        """Observer bandwidth w_o (rad/s)."""
+    @property
+    def controller_bandwidth(self) -> _F:
+        """Closed-loop bandwidth w_c (rad/s)."""
+    def __copy__(self) -> LinearAdrc: ...
+
+@final
+class Pid(_Baseline):
+    """PID with reference feedforward, filtered derivative and back-calculation anti-windup:
+    ``tau = M (r'' + kp e + kd (r' - v_f) + ki I)``, gains from one bandwidth w (closed loop
+    ``(s + w)^3``: ``kp = 3 w^2``, ``ki = w^3``, ``kd = 3 w``), derivative filter ``1 / (N w)``
+    (docs/model.md section 11).
+
+    Parameters
+    ----------
+    robot : Robot, optional
+        The model (M scales the law); default the paper's.
+    bandwidth : float or sequence of 3
+        w (rad/s); ``kd dt = 3 w dt`` must stay below 2.
+    filter_ratio : float
+        N of the derivative filter.
+    dt : float
+        Control period (s).
+    """
+
+    def __new__(
+        cls,
+        robot: Robot | None = None,
+        *,
+        bandwidth: _PerAxis,
+        filter_ratio: float | None = 10.0,
+        dt: float | None = 0.001,
+    ) -> Pid: ...
+    @property
+    def gains(self) -> dict[str, _F]:
+        """kp (1/s^2), ki (1/s^3), kd (1/s) and derivative_filter (s), per axis."""
+    def __copy__(self) -> Pid: ...
+
 @final
 class Kinematics:
     """Kinematics (eqs. 1-2) and force allocation; wheel order front_left, front_right,

@@ -125,7 +125,12 @@ def simulate(
     >>> bool(np.all(np.abs(res.pose[-1] - pos[-1]) < 1e-3))
     True
     """
-    _validate.instance(controller, "controller", _core.Controller, "a Controller")
+    _validate.instance(
+        controller,
+        "controller",
+        (_core.Controller, _core.LinearAdrc, _core.Pid),
+        "a Controller, LinearAdrc or Pid",
+    )
     plants = (_core.PaperPlant, _core.WheeledPlant)
     _validate.instance(plant, "plant", plants, "a PaperPlant or a WheeledPlant")
     pos_arr = _validate.rows3(pos, "pos")

@@ -36,8 +36,9 @@ pub mod rng;
 pub mod sim;
 
 pub use control::{
-    status, Biquad, Butterworth3, Control, Controller, ControllerOptions, FaultPolicy, Gains,
-    LinearAdrc, LinearGains, Observer, ObserverGains, ObserverKind, Pid, PidGains, Shaper,
+    status, AnyController, Biquad, Butterworth3, Control, Controller, ControllerOptions,
+    FaultPolicy, Gains, LinearAdrc, LinearGains, Observer, ObserverGains, ObserverKind, Pid,
+    PidGains, Shaper,
 };
 pub use error::{AdrcError, Result};
 pub use model::{

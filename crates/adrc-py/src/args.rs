@@ -41,18 +41,18 @@ pub mod n {
     use super::Name;
     #[rustfmt::skip]
     names!(
-        acc, acc_ref, amplitude, anti_windup, back_emf_constant, battery_voltage, body_twist, c1,
-        c2, c3, contact, contact_friction, controller, coulomb_friction, cutoff, d1, d2,
-        disturbance, dt, dt_max, dt_min, efficiency, first, friction, friction_compensation,
-        friction_error, friction_smoothing, full, gains, gear_ratio, goal, gravity, held_scale,
-        imu_bias, imu_noise, inertia, innovation_gate, integrator, k, k1, k2, mass, mass_error,
-        motor, motor_friction, multipliers, no_load_current, no_load_speed, noise, observer, omega,
-        phase, platform_inertia, pos, pos_ref, q0, rejection, resistance, robot, roller_damping,
-        rotor_inertia, seed, sensors, shaping_jerk, shaping_rate, slip_velocity, source,
-        stall_current, stall_torque, start, strict, substeps, t, tau, theta, threads, time,
-        torque_constant, tracker_noise, trials, u, v, v0, value, values, vel, vel_ref,
-        viscous_fraction, viscous_friction, voltage, voltages, wheel_inertia, wheel_radius,
-        wheel_rate, wheel_rates, wheel_torques, wn, y, y0, yaw_inertia, zeta,
+        acc, acc_ref, amplitude, anti_windup, back_emf_constant, bandwidth, battery_voltage,
+        body_twist, c1, c2, c3, contact, contact_friction, controller_bandwidth, coulomb_friction,
+        cutoff, d1, d2, disturbance, dt, dt_max, dt_min, efficiency, filter_ratio, first, friction,
+        friction_compensation, friction_error, friction_smoothing, full, gains, gear_ratio, goal,
+        gravity, held_scale, imu_bias, imu_noise, inertia, innovation_gate, integrator, k, k1, k2,
+        mass, mass_error, motor, motor_friction, multipliers, no_load_current, no_load_speed,
+        noise, observer, observer_bandwidth, omega, phase, platform_inertia, pos, pos_ref, q0,
+        rejection, resistance, robot, roller_damping, rotor_inertia, seed, sensors, shaping_jerk,
+        shaping_rate, slip_velocity, source, stall_current, stall_torque, start, strict, substeps,
+        t, tau, theta, threads, time, torque_constant, tracker_noise, trials, u, v, v0, value,
+        values, vel, vel_ref, viscous_fraction, viscous_friction, voltage, voltages, wheel_inertia,
+        wheel_radius, wheel_rate, wheel_rates, wheel_torques, wn, y, y0, yaw_inertia, zeta,
     );
 }
 

@@ -4,6 +4,7 @@
 use pyo3::prelude::*;
 
 mod args;
+mod baselines;
 mod control;
 mod convert;
 mod errors;
@@ -57,6 +58,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<types::PyKinematics>()?;
     m.add_class::<filter::PyButterworth>()?;
     m.add_class::<control::PyController>()?;
+    m.add_class::<baselines::PyLinearAdrc>()?;
+    m.add_class::<baselines::PyPid>()?;
     m.add_class::<plant::PyDisturbance>()?;
     m.add_class::<plant::PyPaperPlant>()?;
     m.add_class::<wheeled::PyMotor>()?;

@@ -5,8 +5,8 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::args::{n, Count, Obj, PerAxis, Real, Rows3, Vec3};
-use crate::control::PyController;
+use crate::args::{n, Count, PerAxis, Real, Rows3, Vec3};
+use crate::baselines::ControllerArg;
 use crate::errors::core;
 use crate::plant::PlantArg;
 
@@ -22,7 +22,7 @@ use crate::plant::PlantArg;
 #[allow(clippy::too_many_arguments)]
 pub fn monte_carlo_trials<'py>(
     py: Python<'py>,
-    controller: Obj<PyController, n::controller>,
+    controller: ControllerArg,
     plant: PlantArg,
     pos: Rows3<n::pos>,
     vel: Rows3<n::vel>,

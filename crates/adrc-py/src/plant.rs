@@ -1,15 +1,15 @@
 //! `Disturbance`, `PaperPlant` and the closed-loop `simulate`.
 
 use adrc_core::{
-    AnyPlant, Controller, Disturbance, Integrator, PaperPlant, PaperPlantConfig, Plant, Reference,
-    Robot, Uncertainty,
+    AnyController, AnyPlant, Disturbance, Integrator, PaperPlant, PaperPlantConfig, Plant,
+    Reference, Robot, Uncertainty,
 };
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::args::{n, Count, Flag, Obj, PerAxis, Real, Rows3, Text, Vec3, Wraps};
-use crate::control::PyController;
+use crate::baselines::ControllerArg;
 use crate::convert::{array, array_n3, type_name};
 use crate::errors::{core, in_use, type_error};
 use crate::types::PyRobot;
@@ -295,7 +295,7 @@ impl<'a, 'py> FromPyObject<'a, 'py> for PlantArg {
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
-    controller: Obj<PyController, n::controller>,
+    controller: ControllerArg,
     plant: PlantArg,
     pos: Rows3<n::pos>,
     vel: Rows3<n::vel>,
@@ -316,7 +316,7 @@ pub fn simulate<'py>(
 /// Runs the core simulation without the GIL and packs the result.
 fn run<'py>(
     py: Python<'py>,
-    ctrl: &Controller,
+    ctrl: &AnyController,
     mut plant: AnyPlant,
     reference: [Vec<f64>; 3],
     q0: Option<[f64; 3]>,

@@ -58,6 +58,79 @@ pub trait Control {
     fn observer_input(&self) -> Vector3<f64>;
 }
 
+/// One checked period of any controller: the measurement and the reference within
+/// [`crate::error::MAX_SIGNAL`] (the paper's ADRC has its own fault policy for measurements,
+/// [`Controller::step_at`]; the baselines refuse a bad measurement instead).
+///
+/// # Errors
+/// [`crate::AdrcError`] naming `y`, `pos_ref`, `vel_ref` or `acc_ref`.
+pub fn checked_step<C: Control>(
+    c: &mut C,
+    y: &[f64; 3],
+    pos_ref: &[f64; 3],
+    vel_ref: &[f64; 3],
+    acc_ref: &[f64; 3],
+) -> crate::Result<Vector3<f64>> {
+    use crate::error::signal3;
+    let (y, p) = (signal3("y", y)?, signal3("pos_ref", pos_ref)?);
+    let (v, a) = (signal3("vel_ref", vel_ref)?, signal3("acc_ref", acc_ref)?);
+    Ok(c.step(&y, &p, &v, &a))
+}
+
+/// One of the core's controllers, for callers that choose the kind at run time (the bindings).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AnyController {
+    /// The paper's ADRC (sign-term ESO, Butterworth filter).
+    Adrc(Controller),
+    /// Linear ADRC (current-form linear ESO).
+    Linear(LinearAdrc),
+    /// PID with feedforward and anti-windup.
+    Pid(Pid),
+}
+
+macro_rules! dispatch {
+    ($self:expr, $c:ident => $e:expr) => {
+        match $self {
+            AnyController::Adrc($c) => $e,
+            AnyController::Linear($c) => $e,
+            AnyController::Pid($c) => $e,
+        }
+    };
+}
+
+impl Control for AnyController {
+    fn dt(&self) -> f64 {
+        dispatch!(self, c => c.dt())
+    }
+    fn reset(&mut self, y0: &Vector3<f64>, v0: &Vector3<f64>) {
+        dispatch!(self, c => Control::reset(c, y0, v0))
+    }
+    fn step(
+        &mut self,
+        y: &Vector3<f64>,
+        pos_ref: &Vector3<f64>,
+        vel_ref: &Vector3<f64>,
+        acc_ref: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        dispatch!(self, c => Control::step(c, y, pos_ref, vel_ref, acc_ref))
+    }
+    fn set_applied_force(&mut self, tau: &Vector3<f64>) {
+        dispatch!(self, c => Control::set_applied_force(c, tau))
+    }
+    fn position_estimate(&self) -> Vector3<f64> {
+        dispatch!(self, c => Control::position_estimate(c))
+    }
+    fn velocity_estimate(&self) -> Vector3<f64> {
+        dispatch!(self, c => Control::velocity_estimate(c))
+    }
+    fn disturbance(&self) -> Vector3<f64> {
+        dispatch!(self, c => Control::disturbance(c))
+    }
+    fn observer_input(&self) -> Vector3<f64> {
+        dispatch!(self, c => Control::observer_input(c))
+    }
+}
+
 impl Control for Controller {
     #[inline]
     fn dt(&self) -> f64 {

@@ -91,7 +91,12 @@ impl Pid {
         if let Some(kd) = gains.kd.iter().find(|k| **k * dt >= 2.0) {
             return Err(AdrcError::OutOfRange {
                 name: "kd",
-                expected: format!("< 2 / dt = {} 1/s (discrete stability)", 2.0 / dt),
+                expected: format!(
+                    "< 2 / dt = {} 1/s (discrete stability; from a bandwidth w, kd = 3 w, so \
+                     bandwidth < {} rad/s)",
+                    2.0 / dt,
+                    2.0 / (3.0 * dt)
+                ),
                 value: *kd,
             });
         }
