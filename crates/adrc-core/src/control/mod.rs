@@ -78,6 +78,8 @@ pub fn checked_step<C: Control>(
 }
 
 /// One of the core's controllers, for callers that choose the kind at run time (the bindings).
+// One value per run, copied by value into each trial: a box would add an indirection per step.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum AnyController {
     /// The paper's ADRC (sign-term ESO, Butterworth filter).
