@@ -11,6 +11,11 @@ The Rust binding (``crates/adrc-py/src/convert.rs``) and these functions apply t
 * arrays must have an integer or floating-point dtype (kinds ``i``, ``u``, ``f``); lists and
   tuples of a fixed length hold real numbers; a wrong length or shape, a ragged nested sequence,
   or a bare number where a sequence is expected raise :class:`~mecanum_adrc.exceptions.ShapeError`;
+* a NumPy masked array (``numpy.ma.MaskedArray``) is refused wherever an array or a vector is
+  expected, with :class:`~mecanum_adrc.exceptions.InvalidTypeError` (its hidden entries would
+  otherwise be read as data); fill it first (``a.filled(...)``) or pass ``a.compressed()``;
+* a list or tuple is read by iteration (a subclass whose ``__len__`` lies cannot change the
+  length that is checked);
 * a flag is a Python ``bool`` only (not ``numpy.bool_``, not a number: that catches swapped
   arguments);
 * a count is an ``int`` or a NumPy integer (not a ``bool``) within its range.
@@ -30,6 +35,7 @@ import numpy as np
 from .exceptions import InvalidParameterError, InvalidTypeError, ShapeError
 
 __all__ = [
+    "MAX_RUN_BYTES",
     "REAL_TYPES",
     "all_finite",
     "array",
@@ -37,6 +43,7 @@ __all__ = [
     "finite",
     "flag",
     "fraction",
+    "grid_points",
     "function",
     "instance",
     "is_real",
@@ -63,6 +70,11 @@ __all__ = [
 REAL_TYPES = (int, float, np.integer, np.floating)
 
 _NOT_ARRAYS = (str, bytes, bytearray, bool, np.bool_, complex, Mapping)
+
+#: Cap on the memory of the arrays one run allocates up front (bytes, 4 GiB): a time grid (or a
+#: closed-loop run) whose ``points x arrays x 8`` bytes exceed it is refused before anything is
+#: allocated, with the memory it would need in the message (see :func:`grid_points`).
+MAX_RUN_BYTES = 4 * 2**30
 
 T = TypeVar("T")
 
@@ -208,6 +220,38 @@ def function(value: Any, name: str, expected: str) -> Callable[..., Any]:
     return value
 
 
+def grid_points(span: float, dt: float, arrays: int, name: str) -> int:
+    """The number of samples ``floor(span/dt + 1e-9) + 1`` of a uniform grid, checked against
+    :data:`MAX_RUN_BYTES`.
+
+    Parameters
+    ----------
+    span : float
+        Length of the grid (s), finite and >= 0.
+    dt : float
+        Sample time (s), finite and > 0.
+    arrays : int
+        Float64 values stored per sample (for the memory estimate).
+    name : str
+        The parameters that set the size, for the message (e.g. ``"dt and t_end"``).
+
+    Raises
+    ------
+    InvalidParameterError
+        ``points x arrays x 8`` bytes exceed :data:`MAX_RUN_BYTES` (also when ``span/dt``
+        overflows to infinity).
+    """
+    ratio = span / dt  # inf for a subnormal dt or a huge span: refused below
+    points = math.floor(ratio + 1e-9) + 1.0 if math.isfinite(ratio) else math.inf
+    need = points * arrays * 8.0
+    if not need <= MAX_RUN_BYTES:
+        got = f"{points:.4g} samples x {arrays} arrays x 8 bytes = {need / 2**30:.4g} GiB"
+        raise value_error(
+            name, f"such that the arrays fit in {MAX_RUN_BYTES / 2**30:g} GiB (MAX_RUN_BYTES)", got
+        )
+    return int(points)
+
+
 # --------------------------------------------------------------------------------------------
 # Arrays
 # --------------------------------------------------------------------------------------------
@@ -233,11 +277,12 @@ def array(value: Any, name: str, expected: str = "an array of real numbers") -> 
         return np.array(real(value, name, expected))
     if value is None or isinstance(value, _NOT_ARRAYS):
         raise type_error(name, expected, type(value).__name__)
+    _not_masked(value, name, expected)
     try:
         arr = np.asarray(value)
     except ValueError:  # a ragged nested sequence
         raise shape_error(name, "a rectangular shape", "a ragged sequence") from None
-    except TypeError:  # a failing __array__
+    except (TypeError, IndexError, RecursionError):  # a failing __array__, a lying __len__
         raise type_error(name, expected, type(value).__name__) from None
     if arr.dtype.kind not in "iuf":
         raise type_error(name, expected, _dtype(arr))
@@ -300,6 +345,7 @@ def vector(
     """
     length = "" if n is None else f" {n}"
     what = expected or f"a sequence of{length} real numbers"
+    _not_masked(value, name, what)
     if isinstance(value, np.ndarray):
         if value.dtype.kind not in "iuf":
             raise type_error(name, what, _dtype(value))
@@ -307,14 +353,24 @@ def vector(
             raise shape_error(name, f"shape ({n},)", f"shape {value.shape}")
         arr = value.astype(np.float64)
     elif isinstance(value, (list, tuple)):
-        if n is not None and len(value) != n:
-            raise shape_error(name, f"length {n}", f"length {len(value)}")
-        arr = np.array([_item(x, name, what) for x in value], dtype=np.float64)
+        # the items are read by iteration and counted afterwards: a subclass whose __len__ lies
+        # cannot make us read past the end or accept another length
+        raw = list(list.__iter__(value) if isinstance(value, list) else tuple.__iter__(value))
+        if n is not None and len(raw) != n:
+            raise shape_error(name, f"length {n}", f"length {len(raw)}")
+        items = [_item(x, name, what) for x in raw]
+        arr = np.array(items, dtype=np.float64)
     elif is_real(value):
         raise shape_error(name, "a length" if n is None else f"length {n}", "a bare number")
     else:
         raise type_error(name, what, type(value).__name__)
     return all_finite(arr, name) if finite else arr
+
+
+def _not_masked(value: Any, name: str, expected: str) -> None:
+    """Refuse a NumPy masked array: its hidden entries would be read as data."""
+    if isinstance(value, np.ma.MaskedArray):
+        raise type_error(name, f"{expected} (not a masked array)", "a numpy.ma.MaskedArray")
 
 
 def _item(x: Any, name: str, expected: str) -> float:

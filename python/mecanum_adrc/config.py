@@ -300,7 +300,8 @@ def load_config(path: str | Path) -> Config:
     InvalidTypeError
         ``path`` is not a string or path-like object.
     InvalidParameterError
-        The file is not valid TOML or holds invalid values.
+        The file is not valid TOML (also: nested so deep that the parser runs out of
+        recursion) or holds invalid values.
     """
     _validate.instance(path, "path", (str, bytes, os.PathLike), "a str or os.PathLike")
     try:
@@ -308,4 +309,6 @@ def load_config(path: str | Path) -> Config:
             data = tomllib.load(f)
     except tomllib.TOMLDecodeError as exc:
         raise InvalidParameterError(f"{path}: not valid TOML: {exc}") from None
+    except RecursionError:  # arrays or inline tables nested thousands deep
+        raise InvalidParameterError(f"{path}: not valid TOML: nested too deep") from None
     return from_dict(data)

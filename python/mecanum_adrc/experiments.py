@@ -122,6 +122,22 @@ def _wheel_extra(res: SimulationResult) -> dict[str, float]:
     }
 
 
+#: Float64 values a closed-loop run stores per sample (:class:`SimulationResult`: time, 13
+#: arrays of 3, 3 of 4 wheels) plus its reference grid (time and 4 arrays of 3).
+RUN_ARRAYS = 1 + 13 * 3 + 3 * 4 + 13
+
+
+def _check_memory(cfg: Config, copies: int) -> None:
+    """Refuse a comparison whose runs would need more than ``MAX_RUN_BYTES`` (4 GiB) of arrays,
+    before anything is allocated (every run is kept)."""
+    exp = cfg.experiment
+    span = max(
+        max(exp.duration, make_profile(kind, exp).duration) + exp.settle for kind in exp.profiles
+    )
+    runs = copies * len(exp.profiles)
+    _validate.grid_points(span, cfg.controller.dt, RUN_ARRAYS * runs, "dt, duration and settle")
+
+
 def run_comparison(config: Config | None = None, **plant_options: Any) -> ComparisonResult:
     """Run every profile of ``config.experiment`` in closed loop and compute the metrics.
 
@@ -135,6 +151,13 @@ def run_comparison(config: Config | None = None, **plant_options: Any) -> Compar
     Returns
     -------
     ComparisonResult
+
+    Raises
+    ------
+    InvalidParameterError
+        A bad configuration, or runs whose arrays would need more than
+        :data:`mecanum_adrc._validate.MAX_RUN_BYTES` (4 GiB): ``samples x`` :data:`RUN_ARRAYS`
+        ``x runs x 8`` bytes, with ``samples = (duration + settle) / dt``.
 
     Notes
     -----
@@ -152,6 +175,7 @@ def run_comparison(config: Config | None = None, **plant_options: Any) -> Compar
         shaped = cfg.make_controller()
         shaped.set_shaping(exp.shaping_rate, exp.shaping_jerk)
         controllers["_shaped"] = shaped
+    _check_memory(cfg, len(controllers))
     plant = make_plant(exp.plant, cfg, **plant_options)
     scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
     runs: dict[str, ProfileRun] = {}

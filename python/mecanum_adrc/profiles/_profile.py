@@ -12,6 +12,7 @@ import numpy as np
 from .._validate import (
     fraction,
     function,
+    grid_points,
     instance,
     non_negative,
     option,
@@ -522,6 +523,9 @@ def make(kind: str, start: Any, goal: Any, **options: Any) -> Profile:
     return fn(start, goal, **options)
 
 
+_GRID_ARRAYS = 13  # time, and 3 each of position, velocity, acceleration, jerk
+
+
 def grid(profile: Profile, dt: float, t_end: float | None = None) -> ProfileSample:
     """Sample a profile on the uniform grid ``t_k = k dt``, ``k = 0 .. N-1``.
 
@@ -545,7 +549,9 @@ def grid(profile: Profile, dt: float, t_end: float | None = None) -> ProfileSamp
     Raises
     ------
     InvalidParameterError
-        If ``dt`` is not finite and > 0, or ``t_end`` is negative or not finite.
+        If ``dt`` is not finite and > 0, or ``t_end`` is negative or not finite, or the grid
+        would need more than :data:`mecanum_adrc._validate.MAX_RUN_BYTES` (4 GiB) for its
+        ``N x 13`` float64 values (time, position, velocity, acceleration, jerk).
 
     Examples
     --------
@@ -556,5 +562,5 @@ def grid(profile: Profile, dt: float, t_end: float | None = None) -> ProfileSamp
     instance(profile, "profile", Profile, "a Profile")
     h = positive(dt, "dt", "s")
     end = profile.duration if t_end is None else non_negative(t_end, "t_end", "s")
-    n = int(math.floor(end / h + 1e-9)) + 1
+    n = grid_points(end, h, _GRID_ARRAYS, "dt and t_end")
     return profile.sample(np.arange(n, dtype=np.float64) * h)

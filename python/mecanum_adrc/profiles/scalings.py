@@ -388,7 +388,15 @@ class _Polynomial(_ClosedForm):
     """Base of the polynomial scalings of a given duration ``T`` (s), in ``u = t/T``."""
 
     def __init__(self, duration: float) -> None:
-        self._T = positive(duration, "duration", "s")
+        T = positive(duration, "duration", "s")
+        # The derivatives divide by T^3: a T so small that T^3 underflows (or 60/T^3 overflows)
+        # would give ZeroDivisionError or infinite references.
+        cube = T * T * T
+        if cube == 0.0 or not math.isfinite(60.0 / cube):
+            raise InvalidParameterError(
+                f"duration must be large enough that 60/T^3 is finite (T > 7e-103 s), got {T!r}"
+            )
+        self._T = T
 
 
 class CubicScaling(_Polynomial):
