@@ -11,20 +11,22 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import math
+import os
 import sys
+import threading
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Any, NoReturn, TypeVar
 
 from . import __version__
+from ._io import atomic_write_text, strict_dumps
 from .config import (
     PLANTS,
     PROFILE_ORDER,
     SENSORS,
     Config,
-    _finite_or_null,
     default_config,
     dump_config,
     load_config,
@@ -34,9 +36,14 @@ from .experiments import PAPER_TABLES, ComparisonResult, run_comparison
 from .labels import AXES, LABELS
 from .metrics import SUMMARY_UNITS
 from .montecarlo import Randomization, run_monte_carlo
-from .plotting import plot_comparison, plot_monte_carlo
+from .plotting import FORMATS, plot_comparison, plot_monte_carlo, require_matplotlib
 
 __all__ = ["main", "format_tables"]
+
+#: Exit status after Ctrl-C (128 + SIGINT, the shell's convention).
+EXIT_INTERRUPTED = 130
+
+T = TypeVar("T")
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -81,7 +88,14 @@ def _parser() -> argparse.ArgumentParser:
         type=lambda s: tuple(x.strip() for x in s.split(",") if x.strip()),
         help=f"comma-separated subset of {','.join(PROFILE_ORDER)}",
     )
-    c.add_argument("--out", type=Path, help="directory for the PNG figures")
+    c.add_argument(
+        "--out",
+        type=Path,
+        help="directory for the figures (needs the plot extra: pip install 'mecanum-adrc[plot]')",
+    )
+    c.add_argument(
+        "--format", choices=FORMATS, default="png", help="file type of the figures (default png)"
+    )
     c.add_argument("--json", type=Path, help="write the numbers to this JSON file")
     c.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
@@ -122,8 +136,22 @@ def _parser() -> argparse.ArgumentParser:
         metavar=("SX", "SY", "STH"),
         help="measurement noise standard deviations (m, m, rad)",
     )
-    m.add_argument("--out", type=Path, help="directory for montecarlo.png")
+    m.add_argument(
+        "--out", type=Path, help="directory for montecarlo.png (needs the plot extra, as --plot)"
+    )
+    m.add_argument(
+        "--plot",
+        type=Path,
+        metavar="FILE",
+        help="write the distribution figure to FILE, type by extension (.png, .svg, .pdf); "
+        "needs the plot extra: pip install 'mecanum-adrc[plot]'",
+    )
     m.add_argument("--json", type=Path, help="write the statistics to this JSON file")
+    m.add_argument(
+        "--progress",
+        action="store_true",
+        help="show progress even when standard error is not a terminal (then as plain lines)",
+    )
     m.add_argument("--quiet", action="store_true", help="no tables and no progress bar")
 
     g = sub.add_parser("config", help="show or write the embedded default configuration")
@@ -244,48 +272,88 @@ def format_tables(result: ComparisonResult) -> str:
 
 
 def _write(path: Path, text: str) -> None:
-    """Write ``text`` and a newline to ``path``, creating its folder."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(text + "\n")
+    """Write ``text`` and a newline to ``path`` atomically, creating its folder."""
+    atomic_write_text(path, text + "\n")
 
 
-def _finish(
-    args: argparse.Namespace, t0: float, label: str, plot: Callable[[Path], list[Path]]
-) -> int:
-    """Write the figures into ``--out`` (if given) with ``plot``, name them and the elapsed time
+def _finish(args: argparse.Namespace, t0: float, label: str, plot: Callable[[], list[Path]]) -> int:
+    """Write the figures with ``plot`` (if any were asked for), name them and the elapsed time
     since ``t0`` (unless ``--quiet``); the exit status 0."""
-    if args.out is not None:
-        paths = plot(args.out)
-        if not args.quiet:
-            print(f"{label}: {', '.join(str(p) for p in paths)}")
+    paths = plot()
+    if paths and not args.quiet:
+        print(f"{label}: {', '.join(str(p) for p in paths)}")
     if not args.quiet:
         print(f"({time.perf_counter() - t0:.2f} s)")
     return 0
 
 
+def _in_worker(func: Callable[..., T], *args: Any, **kwargs: Any) -> T:
+    """``func(*args, **kwargs)`` in a worker thread while the main thread waits interruptibly.
+
+    The long calls into Rust release the GIL but only return between chunks; Python delivers
+    SIGINT to the main thread only, so waiting here (in 50 ms slices) lets Ctrl-C raise
+    :class:`KeyboardInterrupt` at once whatever the worker is doing. Files are written by the
+    main thread after the worker is done, so an interrupt never leaves half a file.
+    """
+    box: dict[str, Any] = {}
+
+    def target() -> None:
+        try:
+            box["value"] = func(*args, **kwargs)
+        except BaseException as exc:  # handed to the main thread
+            box["error"] = exc
+
+    worker = threading.Thread(target=target, name="mecanum-adrc-run", daemon=True)
+    worker.start()
+    while worker.is_alive():
+        worker.join(0.05)
+    if "error" in box:
+        raise box["error"]
+    return box["value"]  # type: ignore[no-any-return]
+
+
+def _show_progress(args: argparse.Namespace) -> bool:
+    """The progress bar: on a terminal, or forced by ``--progress``; never with ``--quiet``."""
+    if args.quiet:
+        return False
+    return bool(args.progress or sys.stderr.isatty())
+
+
 def _compare(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
+    if args.out is not None:
+        require_matplotlib("compare --out")  # before any work
     cfg = load_config(args.config) if args.config else default_config()
     cfg = _apply_overrides(cfg, args)
-    result = run_comparison(cfg)
     exp, ctrl = cfg.experiment, cfg.controller
     if not args.quiet:
         print(
             f"mecanum-adrc {__version__}: {exp.plant} plant, move {list(exp.start)} -> "
             f"{list(exp.goal)} (m, m, rad), T = {exp.duration} s, dt = {ctrl.dt} s, "
-            f"{ctrl.observer} observer, rejection {'on' if ctrl.rejection else 'off'}"
+            f"{ctrl.observer} observer, rejection {'on' if ctrl.rejection else 'off'}",
+            flush=True,
         )
+    result = _in_worker(run_comparison, cfg)
+    if not args.quiet:
         print()
         print(format_tables(result))
     if args.json is not None:
         _write(args.json, result.dumps())
         if not args.quiet:
             print(f"\nnumbers: {args.json}")
-    return _finish(args, t0, "figures", lambda out: plot_comparison(result, out))
+
+    def plot() -> list[Path]:
+        if args.out is None:
+            return []
+        return plot_comparison(result, args.out, fmt=args.format)
+
+    return _finish(args, t0, "figures", plot)
 
 
 def _montecarlo(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
+    if args.out is not None or args.plot is not None:
+        require_matplotlib("montecarlo --plot" if args.plot is not None else "montecarlo --out")
     cfg = load_config(args.config) if args.config else default_config()
     exp_kw = {k: getattr(args, k) for k in ("plant", "sensors") if getattr(args, k) is not None}
     cfg = dataclasses.replace(cfg, experiment=dataclasses.replace(cfg.experiment, **exp_kw))
@@ -297,10 +365,11 @@ def _montecarlo(args: argparse.Namespace) -> int:
         disturbance=tuple(args.disturbance),
         noise=tuple(args.noise),
     )
-    results = run_monte_carlo(
+    results = _in_worker(
+        run_monte_carlo,
         cfg,
         profiles=args.profiles,
-        show_progress=not args.quiet,
+        show_progress=_show_progress(args),
         trials=args.trials,
         seed=args.seed,
         threads=args.threads,
@@ -332,11 +401,18 @@ def _montecarlo(args: argparse.Namespace) -> int:
             "trials": args.trials,
             "seed": args.seed,
             "randomization": dataclasses.asdict(rnd),
-            "config": _finite_or_null(cfg.to_dict()),
+            "config": cfg.to_dict(),
             "summary": summaries,
         }
-        _write(args.json, json.dumps(doc, indent=2))
-    return _finish(args, t0, "figure", lambda out: [plot_monte_carlo(results, out)])
+        _write(args.json, strict_dumps(doc))  # non-finite numbers as null
+
+    def plot() -> list[Path]:
+        targets = [] if args.out is None else [args.out / "montecarlo.png"]
+        if args.plot is not None:
+            targets.append(args.plot)
+        return [plot_monte_carlo(results, path) for path in targets]
+
+    return _finish(args, t0, "figure", plot)
 
 
 def _config(args: argparse.Namespace) -> int:
@@ -344,21 +420,43 @@ def _config(args: argparse.Namespace) -> int:
     if args.dump in (None, "-"):
         sys.stdout.write(text)
     else:
-        Path(args.dump).write_text(text)
+        atomic_write_text(args.dump, text)
     return 0
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of ``mecanum-adrc``; returns the exit status (2 for bad input)."""
-    args = _parser().parse_args(argv)
+def _interrupted() -> NoReturn:
+    """After Ctrl-C: one line on standard error, then leave at once with status 130.
+
+    ``os._exit`` does not wait for the worker thread (a Rust chunk may still be running); the
+    files are safe, since only the main thread writes them, atomically.
+    """
     try:
+        sys.stdout.flush()
+    except (OSError, ValueError):
+        pass
+    sys.stderr.write("\nmecanum-adrc: interrupted\n")
+    sys.stderr.flush()
+    os._exit(EXIT_INTERRUPTED)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``mecanum-adrc``; returns the exit status (2 for bad input, 130 after
+    Ctrl-C, which ends the process at once)."""
+    try:
+        args = _parser().parse_args(argv)
         if args.command == "compare":
             return _compare(args)
         if args.command == "montecarlo":
             return _montecarlo(args)
         return _config(args)
+    except KeyboardInterrupt:
+        return _interrupted()
     except (MecanumAdrcError, ValueError, TypeError, OSError) as exc:
         print(f"mecanum-adrc: error: {exc}", file=sys.stderr)
+        return 2
+    except (ArithmeticError, RecursionError, MemoryError, LookupError) as exc:
+        # a safety net: every known input is refused with a package exception before this
+        print(f"mecanum-adrc: error: {type(exc).__name__}: {exc}", file=sys.stderr)
         return 2
 
 

@@ -86,12 +86,14 @@ class Randomization:
 @dataclass(frozen=True)
 class MonteCarloResult:
     """Per-trial metrics of one profile: arrays of shape (trials, 3) (x, y, theta), or
-    (trials,) for the wheel metrics (zero on plants without wheels)."""
+    (trials,) for the wheel metrics (zero on plants without wheels); ``plant`` is the plant
+    model the trials ran on ("paper" or "wheeled")."""
 
     profile: str
     seed: int
     randomization: Randomization
     metrics: dict[str, np.ndarray] = field(repr=False)
+    plant: str = ""
 
     @property
     def trials(self) -> int:
@@ -205,18 +207,44 @@ def monte_carlo(
         if progress is not None:
             progress(done, trials)
     merged = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
-    return MonteCarloResult(profile, seed, rnd, merged)
+    return MonteCarloResult(profile, seed, rnd, merged, plant=exp.plant)
 
 
-def progress_bar(label: str, stream: Any = None) -> Callable[[int, int], None]:
-    """A text progress bar on ``stream`` (default standard error) for :func:`monte_carlo`."""
+def progress_bar(
+    label: str, stream: Any = None, *, terminal: bool | None = None
+) -> Callable[[int, int], None]:
+    """A progress report on ``stream`` (default standard error) for :func:`monte_carlo`.
+
+    Parameters
+    ----------
+    label : str
+        Shown before the bar (the profile).
+    stream : file-like, optional
+        Where to write; default ``sys.stderr``.
+    terminal : bool, optional
+        Whether ``stream`` is a terminal (default: ``stream.isatty()``). On a terminal the bar
+        is redrawn in place with ``\\r``; elsewhere (a log file, a pipe) one plain line is
+        written per tenth of the run, never a ``\\r``.
+    """
     out = sys.stderr if stream is None else stream
+    if terminal is None:
+        isatty = getattr(out, "isatty", None)
+        terminal = bool(isatty()) if callable(isatty) else False
+    shown = [-1]  # the last tenth written as a line
 
     def update(done: int, total: int) -> None:
-        width = 30
-        filled = int(round(width * done / total))
-        end = "\n" if done >= total else ""
-        out.write(f"\r{label:<16} [{'#' * filled}{'.' * (width - filled)}] {done}/{total}{end}")
+        if terminal:
+            width = 30
+            filled = int(round(width * done / total))
+            end = "\n" if done >= total else ""
+            bar = f"[{'#' * filled}{'.' * (width - filled)}]"
+            out.write(f"\r{label:<16} {bar} {done}/{total}{end}")
+        else:
+            tenth = 10 * done // total
+            if tenth == shown[0]:
+                return
+            shown[0] = tenth
+            out.write(f"{label}: {done}/{total} trials\n")
         out.flush()
 
     return update

@@ -1,34 +1,110 @@
-"""Figures of the paper's experiment (Figs. 4-7 equivalents), written as PNG files.
+"""Figures of the paper's experiment (Figs. 4-7 equivalents) and of the Monte-Carlo runs.
 
-Uses matplotlib with the non-interactive Agg backend; every axis is labelled with its unit.
+Needs matplotlib, the ``plot`` extra (``pip install 'mecanum-adrc[plot]'``); this module imports
+it only when a figure is made, so the rest of the package works without it.
+
+Every ``*_figure`` function returns a :class:`matplotlib.figure.Figure` built directly (not
+through ``pyplot``): no global backend is selected or changed, no window opens, and the figures
+are freed with their last reference. :func:`save_figure` writes one atomically, its type taken
+from the file's extension (``.png``, ``.svg``, ``.pdf``). Every axis is labelled with its unit.
 """
 
 from __future__ import annotations
 
+import math
+import os
+from collections.abc import Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
-from .experiments import ComparisonResult
+import numpy as np
+
+from . import _core
+from ._io import atomic_write
+from .exceptions import InvalidParameterError
+from .experiments import ComparisonResult, ProfileRun
 from .labels import LABELS
 
-__all__ = ["plot_comparison", "plot_error_history", "plot_monte_carlo", "plot_response"]
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
+
+__all__ = [
+    "FORMATS",
+    "comparison_figures",
+    "disturbance_figure",
+    "error_figure",
+    "monte_carlo_figure",
+    "overview_figure",
+    "path_figure",
+    "plot_comparison",
+    "plot_error_history",
+    "plot_monte_carlo",
+    "plot_response",
+    "require_matplotlib",
+    "response_figure",
+    "save_figure",
+    "wheels_figure",
+]
+
+#: File types :func:`save_figure` writes (by extension).
+FORMATS = ("png", "svg", "pdf")
+
+#: What to install when matplotlib is missing.
+PLOT_EXTRA = "pip install 'mecanum-adrc[plot]'"
 
 _UNITS = ("x (m)", "y (m)", "theta (rad)")
+_ERRORS = ("e_x (m)", "e_y (m)", "e_theta (rad)")
+_FORCES = ("tau_x (N)", "tau_y (N)", "tau_theta (N m)")
+_WHEELS = ("front left", "front right", "rear left", "rear right")
+_DPI = 110
 
 
-def _pyplot():
-    import matplotlib
+def require_matplotlib(what: str = "plotting") -> None:
+    """Raise :class:`InvalidParameterError` naming the ``plot`` extra unless matplotlib can be
+    imported (the CLI calls it before any work)."""
+    try:
+        import matplotlib.figure  # noqa: F401
+    except ImportError:
+        raise InvalidParameterError(
+            f"{what} needs matplotlib, which is not installed: {PLOT_EXTRA}"
+        ) from None
 
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
 
-    return plt
+def _figure(**kwargs: Any) -> Figure:
+    require_matplotlib()
+    from matplotlib.figure import Figure
+
+    return Figure(**kwargs)
 
 
-def plot_response(run, path: Path, *, title: str) -> Path:
+def save_figure(fig: Figure, path: str | os.PathLike[str]) -> Path:
+    """Write ``fig`` to ``path`` atomically (a temporary file, then ``os.replace``); the type is
+    the extension's, one of :data:`FORMATS`. Returns the path.
+
+    Raises
+    ------
+    InvalidParameterError
+        Another extension.
+    """
+    dest = Path(path)
+    ext = dest.suffix.lower().lstrip(".")
+    if ext not in FORMATS:
+        raise InvalidParameterError(
+            f"path must end in one of {['.' + f for f in FORMATS]}, got {str(dest)!r}"
+        )
+    return atomic_write(dest, lambda f: fig.savefig(f, format=ext, dpi=_DPI))
+
+
+# --------------------------------------------------------------------------------------------
+# One run
+# --------------------------------------------------------------------------------------------
+
+
+def response_figure(run: ProfileRun, *, title: str) -> Figure:
     """Response vs reference for x, y, theta of one run (the paper's Figs. 4-6)."""
-    plt = _pyplot()
     res = run.result
-    fig, axes = plt.subplots(3, 1, figsize=(7.5, 7.0), sharex=True, constrained_layout=True)
+    fig = _figure(figsize=(7.5, 7.0), layout="constrained")
+    axes = fig.subplots(3, 1, sharex=True)
     for i, ax in enumerate(axes):
         ax.plot(res.time, res.pos_ref[:, i], "--", color="tab:gray", label="reference")
         ax.plot(res.time, res.pose[:, i], color="tab:blue", label="robot")
@@ -37,100 +113,294 @@ def plot_response(run, path: Path, *, title: str) -> Path:
     axes[0].legend(loc="best")
     axes[-1].set_xlabel("time (s)")
     fig.suptitle(title)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return fig
 
 
-def plot_error_history(run, path: Path, *, title: str) -> Path:
+def error_figure(run: ProfileRun, *, title: str) -> Figure:
     """Tracking error pose - reference of one run (the paper's Fig. 7)."""
-    plt = _pyplot()
     res = run.result
     err = res.pose - res.pos_ref
-    fig, axes = plt.subplots(3, 1, figsize=(7.5, 7.0), sharex=True, constrained_layout=True)
-    names = ("e_x (m)", "e_y (m)", "e_theta (rad)")
+    fig = _figure(figsize=(7.5, 7.0), layout="constrained")
+    axes = fig.subplots(3, 1, sharex=True)
     for i, ax in enumerate(axes):
         ax.plot(res.time, err[:, i], color="tab:red")
         ax.axhline(0.0, color="k", lw=0.6)
-        ax.set_ylabel(names[i])
+        ax.set_ylabel(_ERRORS[i])
         ax.grid(True, alpha=0.3)
         ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 3))
     axes[-1].set_xlabel("time (s)")
     fig.suptitle(title)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return fig
 
 
-def plot_comparison(result: ComparisonResult, out_dir: str | Path) -> list[Path]:
-    """Write every figure of a comparison into ``out_dir``; returns the paths.
+def disturbance_figure(run: ProfileRun, *, title: str) -> Figure:
+    """The observer's disturbance estimate ``gamma_hat`` against the true lumped disturbance
+    ``gamma`` (eq. 9) of one run, per axis (N, N, N m)."""
+    res = run.result
+    fig = _figure(figsize=(7.5, 7.0), layout="constrained")
+    axes = fig.subplots(3, 1, sharex=True)
+    names = ("Gamma_x (N)", "Gamma_y (N)", "Gamma_theta (N m)")
+    for i, ax in enumerate(axes):
+        ax.plot(res.time, res.gamma[:, i], color="k", lw=1.2, label="true gamma")
+        ax.plot(res.time, res.gamma_hat[:, i], "--", color="tab:orange", label="estimate")
+        ax.set_ylabel(names[i])
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(loc="best")
+    axes[-1].set_xlabel("time (s)")
+    fig.suptitle(title)
+    return fig
 
-    Files: ``response_<profile>.png`` per profile (Figs. 4-6: step, trapezoid, S-curve, plus the
-    extra profiles), ``error_history_cubic.png`` (Fig. 7, the S-curve run; or of the last profile
-    run when the cubic was not run), and ``overview.png`` (x error and force of every profile).
+
+def wheels_figure(run: ProfileRun, *, title: str) -> Figure | None:
+    """Per-wheel motor torque at the wheel (``eta G Kt i``, default motor, before friction;
+    N m), armature current (A) and voltage (V) of one run; ``None`` when the plant has no
+    wheels."""
+    res = run.result
+    if res.wheel_current is None or res.wheel_voltage is None:
+        return None
+    motor = _core.Motor()
+    gain = motor.efficiency * motor.gear_ratio * motor.torque_constant
+    fig = _figure(figsize=(7.5, 7.5), layout="constrained")
+    axes = fig.subplots(3, 1, sharex=True)
+    rows = (
+        (gain * res.wheel_current, "torque at wheel (N m)"),
+        (res.wheel_current, "current (A)"),
+        (res.wheel_voltage, "voltage (V)"),
+    )
+    for ax, (data, label) in zip(axes, rows, strict=True):
+        for w in range(data.shape[1]):
+            ax.plot(res.time, data[:, w], lw=1.0, label=_WHEELS[w])
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(loc="best", fontsize="small", ncol=2)
+    axes[-1].set_xlabel("time (s)")
+    fig.suptitle(title)
+    return fig
+
+
+def plot_response(run: ProfileRun, path: str | os.PathLike[str], *, title: str) -> Path:
+    """Write :func:`response_figure` to ``path`` (type by extension); returns the path."""
+    return save_figure(response_figure(run, title=title), path)
+
+
+def plot_error_history(run: ProfileRun, path: str | os.PathLike[str], *, title: str) -> Path:
+    """Write :func:`error_figure` to ``path`` (type by extension); returns the path."""
+    return save_figure(error_figure(run, title=title), path)
+
+
+# --------------------------------------------------------------------------------------------
+# All runs of a comparison
+# --------------------------------------------------------------------------------------------
+
+
+def path_figure(result: ComparisonResult) -> Figure:
+    """The x-y path of every profile with the straight reference path, start and goal (left),
+    and the cross-track deviation from that line against the progress along it (right, mm)."""
+    exp = result.config.experiment
+    fig = _figure(figsize=(12.0, 5.5), layout="constrained")
+    ax, ax_c = fig.subplots(1, 2)
+    p0 = np.asarray(exp.start[:2], dtype=float)
+    delta = np.asarray(exp.goal[:2], dtype=float) - p0
+    length = float(np.hypot(*delta))
+    ax.plot(*zip(exp.start[:2], exp.goal[:2], strict=True), ":", color="k", label="reference")
+    for kind, run in result.runs.items():
+        xy = run.result.pose[:, :2]
+        (line,) = ax.plot(xy[:, 0], xy[:, 1], lw=1.2, label=LABELS[kind])
+        if length > 0.0:
+            u = delta / length
+            rel = xy - p0
+            along = rel @ u / length
+            cross = rel[:, 0] * u[1] - rel[:, 1] * u[0]
+            ax_c.plot(along, 1e3 * cross, lw=1.0, color=line.get_color(), label=LABELS[kind])
+    ax.plot(*exp.start[:2], "o", color="tab:green", label="start")
+    ax.plot(*exp.goal[:2], "*", color="tab:red", ms=12, label="goal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(loc="best", fontsize="small")
+    ax_c.axhline(0.0, color="k", lw=0.6)
+    ax_c.set_xlabel("progress along the line start -> goal (1 = goal)")
+    ax_c.set_ylabel("cross-track deviation (mm, + to the right)")
+    for a in (ax, ax_c):
+        a.grid(True, alpha=0.3)
+    fig.suptitle(f"Path in the plane, every profile, {exp.plant} plant")
+    return fig
+
+
+def overview_figure(result: ComparisonResult) -> Figure:
+    """Every profile on every axis: tracking error (left) and force (right), linear axes.
+
+    When one profile's error dwarfs the others' (the step's, tens of centimetres against
+    millimetres), an inset on the error panel shows the other profiles on their own linear
+    scale, placed where the large curve leaves room.
     """
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    exp = result.config.experiment
+    fig = _figure(figsize=(11.0, 8.0), layout="constrained")
+    axes = fig.subplots(3, 2, sharex=True)
+    colors = {}
+    for i in range(3):
+        ax_e, ax_f = axes[i]
+        peaks = {}
+        for kind, run in result.runs.items():
+            res = run.result
+            err = res.pose[:, i] - res.pos_ref[:, i]
+            (line,) = ax_e.plot(res.time, err, lw=1.0, label=LABELS[kind], color=colors.get(kind))
+            colors[kind] = line.get_color()
+            ax_f.plot(res.time, res.tau[:, i], lw=1.0, color=colors[kind])
+            finite = err[np.isfinite(err)]
+            peaks[kind] = (
+                float(np.abs(finite).max()) if finite.size else 0.0,
+                float(finite.mean()) if finite.size else 0.0,
+            )
+        big = max(peaks, key=lambda k: peaks[k][0])
+        rest = [k for k in peaks if k != big]
+        second = max((peaks[k][0] for k in rest), default=0.0)
+        if rest and peaks[big][0] > 10.0 * second:
+            # the big curve sits above zero: room below it on the right, and vice versa
+            box = (0.55, 0.5, 0.42, 0.45) if peaks[big][1] > 0 else (0.55, 0.05, 0.42, 0.45)
+            inset = ax_e.inset_axes(box)
+            for kind in rest:
+                res = result.runs[kind].result
+                err = res.pose[:, i] - res.pos_ref[:, i]
+                inset.plot(res.time, err, lw=0.9, color=colors[kind])
+            inset.set_title(f"without {LABELS[big]}", fontsize="x-small")
+            inset.tick_params(labelsize="x-small")
+            inset.ticklabel_format(axis="y", style="sci", scilimits=(-2, 2))
+            inset.yaxis.get_offset_text().set_fontsize("x-small")
+            inset.grid(True, alpha=0.3)
+        ax_e.set_ylabel(_ERRORS[i])
+        ax_f.set_ylabel(_FORCES[i])
+        for ax in (ax_e, ax_f):
+            ax.grid(True, alpha=0.3)
+            ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4))
+    fig.legend(
+        *axes[0, 0].get_legend_handles_labels(), loc="outside lower center", ncol=len(result.runs)
+    )
+    axes[-1, 0].set_xlabel("time (s)")
+    axes[-1, 1].set_xlabel("time (s)")
+    fig.suptitle(f"All profiles, {exp.plant} plant: tracking error and force per axis")
+    return fig
+
+
+def comparison_figures(result: ComparisonResult) -> dict[str, Figure]:
+    """Every figure of a comparison by file stem (see :func:`plot_comparison`)."""
     plant = result.config.experiment.plant
-    paths = []
+    figs: dict[str, Figure] = {}
     fig_no = {"step": "Fig. 4", "trapezoid": "Fig. 5", "cubic": "Fig. 6"}
     for kind, run in result.runs.items():
         tag = fig_no.get(kind, "extra")
         title = f"{LABELS[kind]} reference, {plant} plant ({tag} equivalent)"
-        paths.append(plot_response(run, out / f"response_{kind}.png", title=title))
+        figs[f"response_{kind}"] = response_figure(run, title=title)
     kind = "cubic" if "cubic" in result.runs else list(result.runs)[-1]
-    paths.append(
-        plot_error_history(
-            result.runs[kind],
-            out / f"error_history_{kind}.png",
-            title=f"Error history, {LABELS[kind]} reference, {plant} plant (Fig. 7 equivalent)",
-        )
+    run = result.runs[kind]
+    figs[f"error_history_{kind}"] = error_figure(
+        run, title=f"Error history, {LABELS[kind]} reference, {plant} plant (Fig. 7 equivalent)"
     )
-    plt = _pyplot()
-    fig, axes = plt.subplots(2, 1, figsize=(7.5, 6.0), sharex=True, constrained_layout=True)
-    for kind, run in result.runs.items():
-        res = run.result
-        axes[0].plot(res.time, res.pose[:, 0] - res.pos_ref[:, 0], label=LABELS[kind])
-        axes[1].plot(res.time, res.tau[:, 0], label=LABELS[kind])
-    axes[0].set_ylabel("e_x (m)")
-    axes[0].set_yscale("symlog", linthresh=1e-5)
-    axes[1].set_ylabel("tau_x (N)")
-    axes[1].set_yscale("symlog", linthresh=1.0)
-    axes[1].set_xlabel("time (s)")
-    for ax in axes:
-        ax.grid(True, alpha=0.3)
-    axes[0].legend(loc="best", fontsize="small")
-    fig.suptitle(f"All profiles, {plant} plant: x tracking error and force")
-    path = out / "overview.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    paths.append(path)
-    return paths
+    figs["overview"] = overview_figure(result)
+    figs["path"] = path_figure(result)
+    figs[f"disturbance_{kind}"] = disturbance_figure(
+        run, title=f"Disturbance estimate vs true, {LABELS[kind]} reference, {plant} plant"
+    )
+    wheels = wheels_figure(run, title=f"Wheels, {LABELS[kind]} reference, {plant} plant")
+    if wheels is not None:
+        figs[f"wheels_{kind}"] = wheels
+    return figs
 
 
-def plot_monte_carlo(results, out_dir: str | Path) -> Path:
-    """Distributions of overshoot and RMSE per profile and axis (box plots), from
-    :func:`mecanum_adrc.montecarlo.run_monte_carlo`; writes ``montecarlo.png``."""
-    plt = _pyplot()
+def plot_comparison(
+    result: ComparisonResult, out_dir: str | os.PathLike[str], *, fmt: str = "png"
+) -> list[Path]:
+    """Write every figure of a comparison into ``out_dir`` as ``fmt`` files; returns the paths.
+
+    Files: ``response_<profile>`` per profile (Figs. 4-6), ``error_history_<kind>`` (Fig. 7, the
+    S-curve run, or the last profile's when the cubic was not run), ``overview`` (error and
+    force of every profile on every axis), ``path`` (x-y path), ``disturbance_<kind>``
+    (``gamma_hat`` vs ``gamma``) and, on the wheeled plant, ``wheels_<kind>`` (torque, current,
+    voltage per wheel).
+    """
+    if fmt not in FORMATS:
+        raise InvalidParameterError(f"fmt must be one of {list(FORMATS)}, got {fmt!r}")
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    return [
+        save_figure(fig, out / f"{stem}.{fmt}") for stem, fig in comparison_figures(result).items()
+    ]
+
+
+# --------------------------------------------------------------------------------------------
+# Monte-Carlo
+# --------------------------------------------------------------------------------------------
+
+
+def _ranges(rnd: Any) -> str:
+    pct = ", ".join(
+        f"{name} +-{100 * getattr(rnd, name):g} %"
+        for name in ("mass", "inertia", "friction", "motor")
+    )
+    dist = "/".join(f"{v:g}" for v in rnd.disturbance)
+    noise = "/".join(f"{v:g}" for v in rnd.noise)
+    return f"{pct}; disturbance +-{dist} (N, N, N m); noise sd {noise} (m, m, rad)"
+
+
+def monte_carlo_figure(results: Mapping[str, Any]) -> Figure:
+    """Distributions of overshoot and RMSE per profile and axis, from
+    :func:`mecanum_adrc.montecarlo.run_monte_carlo`.
+
+    A trial *fails* when any of its metrics is not finite (a diverged run); the failures are
+    counted per profile (in red above each box, and in the tick labels), and the boxes (5-95 %
+    whiskers, no fliers) show the finite trials, so one wild trial cannot squash the bulk. The
+    title names the plant, the seed, the trial count and the randomization ranges.
+    """
     kinds = list(results)
-    fig, axes = plt.subplots(2, 3, figsize=(11.0, 6.5), constrained_layout=True)
+    first = results[kinds[0]]
+    fig = _figure(figsize=(12.0, 7.0), layout="constrained")
+    axes = fig.subplots(2, 3)
     rows = (
         ("overshoot_pct", ("Mp x (%)", "Mp y (%)", "Mp theta (%)")),
         ("rmse", ("RMSE x (m)", "RMSE y (m)", "RMSE theta (rad)")),
     )
+    failed = {}
+    for k in kinds:
+        m = results[k].metrics
+        bad = np.zeros(results[k].trials, dtype=bool)
+        for col in m.values():
+            c = np.asarray(col, dtype=float)
+            bad |= ~np.isfinite(c.reshape(c.shape[0], -1)).all(axis=1)
+        failed[k] = bad
+    ticks = [f"{LABELS[k]}\n({int(failed[k].sum())} failed)" for k in kinds]
     for r, (key, names) in enumerate(rows):
         for i in range(3):
             ax = axes[r, i]
-            data = [results[k].metrics[key][:, i] for k in kinds]
-            ax.boxplot(data, showfliers=True)
-            ax.set_xticks(range(1, len(kinds) + 1), [LABELS[k] for k in kinds], rotation=30)
+            data = [results[k].metrics[key][~failed[k], i] for k in kinds]
+            ax.boxplot([d if d.size else [math.nan] for d in data], whis=(5, 95), showfliers=False)
+            ax.set_xticks(range(1, len(kinds) + 1), ticks, rotation=30, fontsize="small")
             ax.set_ylabel(names[i])
             ax.grid(True, alpha=0.3)
-    n = results[kinds[0]].trials
-    fig.suptitle(f"Monte-Carlo: {n} randomized trials per profile")
-    path = out / "montecarlo.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+            ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4))
+            for j, k in enumerate(kinds):
+                n_bad = int(failed[k].sum())
+                if n_bad:
+                    ax.annotate(
+                        f"{n_bad} failed",
+                        (j + 1, 1.0),
+                        xycoords=("data", "axes fraction"),
+                        ha="center",
+                        va="top",
+                        color="tab:red",
+                        fontsize="x-small",
+                    )
+    plant = getattr(first, "plant", "") or "?"
+    fig.suptitle(
+        f"Monte-Carlo, {plant} plant, seed {first.seed}, {first.trials} trials per profile "
+        f"(boxes: finite trials, whiskers 5-95 %)\n{_ranges(first.randomization)}",
+        fontsize="medium",
+    )
+    return fig
+
+
+def plot_monte_carlo(results: Mapping[str, Any], path: str | os.PathLike[str]) -> Path:
+    """Write :func:`monte_carlo_figure` to ``path`` (type by extension; a folder gets
+    ``montecarlo.png`` in it, as before); returns the file's path."""
+    dest = Path(path)
+    if dest.suffix.lower().lstrip(".") not in FORMATS:
+        dest = dest / "montecarlo.png"
+    return save_figure(monte_carlo_figure(results), dest)
