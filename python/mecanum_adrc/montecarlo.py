@@ -162,7 +162,8 @@ def monte_carlo(
         Trials per call into Rust (for ``progress``); default: all at once without ``progress``,
         about 2 % of the trials with it. The results do not depend on it.
     progress : callable, optional
-        Called as ``progress(done, trials)`` after each chunk.
+        Called as ``progress(0, trials)`` when the trials start, then as ``progress(done,
+        trials)`` after each chunk.
 
     Returns
     -------
@@ -197,6 +198,8 @@ def monte_carlo(
     widths = dataclasses.asdict(rnd)  # mass, inertia, friction, motor, disturbance, noise
     parts: list[dict[str, np.ndarray]] = []
     done = 0
+    if progress is not None:
+        progress(0, trials)  # the run has started
     while done < trials:
         n = min(chunk, trials - done)
         run: dict[str, Any] = {"trials": n, "seed": seed, "first": done, "threads": threads}

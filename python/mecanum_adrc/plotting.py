@@ -33,6 +33,7 @@ __all__ = [
     "comparison_figures",
     "disturbance_figure",
     "error_figure",
+    "failed_trials",
     "monte_carlo_figure",
     "overview_figure",
     "path_figure",
@@ -341,14 +342,34 @@ def _ranges(rnd: Any) -> str:
     return f"{pct}; disturbance +-{dist} (N, N, N m); noise sd {noise} (m, m, rad)"
 
 
-def monte_carlo_figure(results: Mapping[str, Any]) -> Figure:
-    """Distributions of overshoot and RMSE per profile and axis, from
-    :func:`mecanum_adrc.montecarlo.run_monte_carlo`.
+def failed_trials(
+    result: Any, tolerance: tuple[float, float, float] = (0.05, 0.05, 0.1)
+) -> np.ndarray:
+    """Mask of the failed trials of one :class:`~mecanum_adrc.montecarlo.MonteCarloResult`: a
+    metric that is not finite (a diverged run), or a final error above ``tolerance`` on some
+    axis (m, m, rad; default 5 cm, 5 cm, 0.1 rad: the robot did not reach the goal)."""
+    m = result.metrics
+    bad = np.zeros(result.trials, dtype=bool)
+    for col in m.values():
+        c = np.asarray(col, dtype=float)
+        bad |= ~np.isfinite(c.reshape(c.shape[0], -1)).all(axis=1)
+    with np.errstate(invalid="ignore"):
+        bad |= (np.abs(m["final_error"]) > np.asarray(tolerance)).any(axis=1)
+    return bad
 
-    A trial *fails* when any of its metrics is not finite (a diverged run); the failures are
-    counted per profile (in red above each box, and in the tick labels), and the boxes (5-95 %
-    whiskers, no fliers) show the finite trials, so one wild trial cannot squash the bulk. The
-    title names the plant, the seed, the trial count and the randomization ranges.
+
+def monte_carlo_figure(
+    results: Mapping[str, Any], *, tolerance: tuple[float, float, float] = (0.05, 0.05, 0.1)
+) -> Figure:
+    """Distributions of overshoot and RMSE per profile and axis, from
+        :func:`mecanum_adrc.montecarlo.run_monte_carlo`.
+
+        Failed trials (:func:`failed_trials`: not finite, or a final error above ``tolerance``,
+    m, m, rad) are counted per profile (in the tick labels) and left out of the boxes, so that
+    a few runs that never reached the goal cannot squash the bulk; the boxes show the
+    quartiles, the whiskers the 5th and 95th percentiles of the others (RMSE on a log scale:
+    the step's is two decades above the timed profiles'). The title names the plant, the seed,
+    the trial count, the tolerance and the randomization ranges.
     """
     kinds = list(results)
     first = results[kinds[0]]
@@ -358,14 +379,7 @@ def monte_carlo_figure(results: Mapping[str, Any]) -> Figure:
         ("overshoot_pct", ("Mp x (%)", "Mp y (%)", "Mp theta (%)")),
         ("rmse", ("RMSE x (m)", "RMSE y (m)", "RMSE theta (rad)")),
     )
-    failed = {}
-    for k in kinds:
-        m = results[k].metrics
-        bad = np.zeros(results[k].trials, dtype=bool)
-        for col in m.values():
-            c = np.asarray(col, dtype=float)
-            bad |= ~np.isfinite(c.reshape(c.shape[0], -1)).all(axis=1)
-        failed[k] = bad
+    failed = {k: failed_trials(results[k], tolerance) for k in kinds}
     ticks = [f"{LABELS[k]}\n({int(failed[k].sum())} failed)" for k in kinds]
     for r, (key, names) in enumerate(rows):
         for i in range(3):
@@ -374,24 +388,16 @@ def monte_carlo_figure(results: Mapping[str, Any]) -> Figure:
             ax.boxplot([d if d.size else [math.nan] for d in data], whis=(5, 95), showfliers=False)
             ax.set_xticks(range(1, len(kinds) + 1), ticks, rotation=30, fontsize="small")
             ax.set_ylabel(names[i])
-            ax.grid(True, alpha=0.3)
-            ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4))
-            for j, k in enumerate(kinds):
-                n_bad = int(failed[k].sum())
-                if n_bad:
-                    ax.annotate(
-                        f"{n_bad} failed",
-                        (j + 1, 1.0),
-                        xycoords=("data", "axes fraction"),
-                        ha="center",
-                        va="top",
-                        color="tab:red",
-                        fontsize="x-small",
-                    )
+            ax.grid(True, alpha=0.3, which="both")
+            if key == "rmse":  # the step's RMSE is ~100 times the timed profiles': decades
+                ax.set_yscale("log")
+            else:
+                ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4))
     plant = getattr(first, "plant", "") or "?"
     fig.suptitle(
         f"Monte-Carlo, {plant} plant, seed {first.seed}, {first.trials} trials per profile "
-        f"(boxes: finite trials, whiskers 5-95 %)\n{_ranges(first.randomization)}",
+        f"(failed: final error > {'/'.join(f'{v:g}' for v in tolerance)} m, m, rad or not "
+        f"finite; whiskers 5-95 %)\n{_ranges(first.randomization)}",
         fontsize="medium",
     )
     return fig
