@@ -196,6 +196,8 @@ def monte_carlo(
     pos, vel, acc = ref.position, ref.velocity, ref.acceleration
     move: dict[str, Any] = {"start": exp.start, "goal": exp.goal, "held_scale": scale}
     widths = dataclasses.asdict(rnd)  # mass, inertia, friction, motor, disturbance, noise
+    for name in ("disturbance", "noise"):  # read here, as plain tuples (the core checks values)
+        widths[name] = tuple(_validate.vector(getattr(rnd, name), name, 3, finite=False))
     parts: list[dict[str, np.ndarray]] = []
     done = 0
     if progress is not None:
