@@ -98,4 +98,8 @@ def atomic_write(path: str | os.PathLike[str], write: Callable[[IO[bytes]], None
 def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
     """:func:`atomic_write` of ``text`` encoded as UTF-8."""
     data = text.encode("utf-8")
-    return atomic_write(path, lambda f: f.write(data) and None)
+
+    def write(f: IO[bytes]) -> None:
+        f.write(data)
+
+    return atomic_write(path, write)

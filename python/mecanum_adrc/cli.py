@@ -166,7 +166,7 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _apply_overrides(cfg: Config, args: argparse.Namespace) -> Config:
-    exp_kw = {}
+    exp_kw: dict[str, Any] = {}
     if getattr(args, "no_anti_windup", False):
         exp_kw["anti_windup"] = False
     if getattr(args, "shaping", None) is not None:
@@ -179,7 +179,7 @@ def _apply_overrides(cfg: Config, args: argparse.Namespace) -> Config:
         value = getattr(args, name)
         if value is not None:
             exp_kw[name] = tuple(value)
-    ctrl_kw: dict[str, object] = {}
+    ctrl_kw: dict[str, Any] = {}
     if args.dt is not None:
         ctrl_kw["dt"] = args.dt
     if args.observer is not None:

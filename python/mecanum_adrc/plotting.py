@@ -238,7 +238,7 @@ def overview_figure(result: ComparisonResult) -> Figure:
     exp = result.config.experiment
     fig = _figure(figsize=(11.0, 8.0), layout="constrained")
     axes = fig.subplots(3, 2, sharex=True)
-    colors = {}
+    colors: dict[str, Any] = {}
     for i in range(3):
         ax_e, ax_f = axes[i]
         peaks = {}
