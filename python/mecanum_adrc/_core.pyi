@@ -99,19 +99,19 @@ class Robot:
         """Wheel radius r (m)."""
     @property
     def d1(self) -> float:
-        """d1 (m)."""
+        """d1: distance from the centre to the wheel axes along x (m)."""
     @property
     def d2(self) -> float:
-        """d2 (m)."""
+        """d2: distance from the centre to the wheel axes along y (m)."""
     @property
     def d(self) -> float:
         """Lever arm d = d1 + d2 (m)."""
     @property
     def platform_inertia(self) -> float:
-        """Ip (kg m^2)."""
+        """Yaw inertia Ip of the platform (kg m^2)."""
     @property
     def wheel_inertia(self) -> float:
-        """Iw (kg m^2)."""
+        """Wheel spin inertia Iw (kg m^2)."""
     @property
     def friction(self) -> _F:
         """(mu_x, mu_y, mu_theta) in N s/m, N s/m, N m s/rad."""
@@ -263,7 +263,7 @@ class Controller:
         gains: Gains | None = None,
         dt: float | None = 0.001,
         *,
-        observer: str | None = 'implicit',
+        observer: str | None = "implicit",
         rejection: bool | None = True,
         strict: bool | None = False,
         dt_min: float | None = None,
@@ -322,7 +322,11 @@ class Controller:
         """One :meth:`step` per row of (N, 3) arrays (measurements and reference, e.g. a logged
         run), in Rust with the GIL released; returns tau, shape (N, 3) (N, N, N m)."""
     def reset(
-        self, y0: _Vec | None = (0.0, 0.0, 0.0), v0: _Vec | None = None, *, full: bool | None = False
+        self,
+        y0: _Vec | None = (0.0, 0.0, 0.0),
+        v0: _Vec | None = None,
+        *,
+        full: bool | None = False,
     ) -> None:
         """Bumpless reset: the position estimate jumps to y0 (m, m, rad; default 0), the velocity
         estimate to v0 if given (m/s, m/s, rad/s), while the disturbance estimate, the filter
@@ -374,9 +378,11 @@ class Controller:
     def innovation_gate(self) -> float:
         """Largest accepted |y - prediction| per axis (m, m, rad); inf: off (default)."""
     @property
-    def robot(self) -> Robot: ...
+    def robot(self) -> Robot:
+        """The nominal robot the controller uses (M and mu of eq. 7)."""
     @property
-    def gains(self) -> Gains: ...
+    def gains(self) -> Gains:
+        """The gains in use (observer C1-C3, filter cut-offs, K1, K2)."""
     @property
     def dt(self) -> float:
         """Control period (s)."""
@@ -384,7 +390,8 @@ class Controller:
     def observer(self) -> str:
         """ "implicit" or "explicit"."""
     @property
-    def rejection(self) -> bool: ...
+    def rejection(self) -> bool:
+        """Whether the disturbance estimate is subtracted in the law (eq. 17)."""
     @property
     def x1_hat(self) -> _F:
         """Observer position estimate (m, m, rad)."""
@@ -477,13 +484,17 @@ class PaperPlant:
     def time(self) -> float:
         """Time (s): periods advanced since reset times dt."""
     @property
-    def dt(self) -> float: ...
+    def dt(self) -> float:
+        """Control period (s)."""
     @property
-    def robot(self) -> Robot: ...
+    def robot(self) -> Robot:
+        """The nominal robot."""
     @property
-    def integrator(self) -> str: ...
+    def integrator(self) -> str:
+        """The integrator: 'rk4' or 'semi_implicit_euler'."""
     @property
-    def substeps(self) -> int: ...
+    def substeps(self) -> int:
+        """Sub-steps per control period."""
 
 def simulate(
     controller: Controller,
@@ -609,31 +620,31 @@ class Motor:
         """
     @property
     def resistance(self) -> float:
-        """R (ohm)."""
+        """Armature resistance R (ohm)."""
     @property
     def torque_constant(self) -> float:
-        """Kt (N m/A)."""
+        """Torque constant Kt (N m/A)."""
     @property
     def back_emf_constant(self) -> float:
-        """Ke (V s/rad)."""
+        """Back-EMF constant Ke (V s/rad)."""
     @property
     def gear_ratio(self) -> float:
-        """G."""
+        """Gear ratio G (dimensionless)."""
     @property
     def efficiency(self) -> float:
-        """eta."""
+        """Gearbox efficiency eta (dimensionless)."""
     @property
     def coulomb_friction(self) -> float:
-        """tau_c (N m), motor shaft."""
+        """Coulomb friction tau_c (N m), motor shaft."""
     @property
     def viscous_friction(self) -> float:
-        """b (N m s/rad), motor shaft."""
+        """Viscous friction b (N m s/rad), motor shaft."""
     @property
     def rotor_inertia(self) -> float:
-        """J_r (kg m^2), motor shaft."""
+        """Rotor inertia J_r (kg m^2), motor shaft."""
     @property
     def friction_smoothing(self) -> float:
-        """w_eps (rad/s), motor shaft."""
+        """Friction smoothing speed w_eps (rad/s), motor shaft."""
     @property
     def reflected_inertia(self) -> float:
         """eta G^2 J_r (kg m^2): the rotor's inertia seen at the wheel."""
@@ -676,16 +687,16 @@ class Contact:
     ) -> Contact: ...
     @property
     def friction(self) -> float:
-        """mu_c (dimensionless)."""
+        """Contact friction coefficient mu_c (dimensionless)."""
     @property
     def slip_velocity(self) -> float:
-        """v_eps (m/s)."""
+        """Slip-velocity smoothing v_eps (m/s)."""
     @property
     def roller_damping(self) -> float:
-        """c_r (N s/m)."""
+        """Roller damping c_r (N s/m)."""
     @property
     def gravity(self) -> float:
-        """g (m/s^2)."""
+        """Gravity g (m/s^2)."""
     def __eq__(self, value: object, /) -> bool: ...
     def __reduce__(self) -> tuple[object, tuple[()], None]: ...
 
@@ -788,27 +799,38 @@ class Multipliers:
         efficiency: float = 1.0,
     ) -> Multipliers: ...
     @property
-    def mass(self) -> float: ...
+    def mass(self) -> float:
+        """Multiplier of the true mass (dimensionless, 1 = nominal)."""
     @property
-    def yaw_inertia(self) -> float: ...
+    def yaw_inertia(self) -> float:
+        """Multiplier of the true yaw inertia Ip (dimensionless, 1 = nominal)."""
     @property
-    def wheel_inertia(self) -> float: ...
+    def wheel_inertia(self) -> float:
+        """Multiplier of the true wheel inertia Iw (dimensionless, 1 = nominal)."""
     @property
-    def rotor_inertia(self) -> float: ...
+    def rotor_inertia(self) -> float:
+        """Multiplier of the true rotor inertia J_r (dimensionless, 1 = nominal)."""
     @property
-    def contact_friction(self) -> float: ...
+    def contact_friction(self) -> float:
+        """Multiplier of the true contact friction mu_c (dimensionless, 1 = nominal)."""
     @property
-    def roller_damping(self) -> float: ...
+    def roller_damping(self) -> float:
+        """Multiplier of the true roller damping c_r (dimensionless, 1 = nominal)."""
     @property
-    def resistance(self) -> float: ...
+    def resistance(self) -> float:
+        """Multiplier of the true armature resistance R (dimensionless, 1 = nominal)."""
     @property
-    def torque_constant(self) -> float: ...
+    def torque_constant(self) -> float:
+        """Multiplier of the true torque constant Kt (dimensionless, 1 = nominal)."""
     @property
-    def back_emf_constant(self) -> float: ...
+    def back_emf_constant(self) -> float:
+        """Multiplier of the true back-EMF constant Ke (dimensionless, 1 = nominal)."""
     @property
-    def motor_friction(self) -> float: ...
+    def motor_friction(self) -> float:
+        """Multiplier of the true motor friction (tau_c and b) (dimensionless, 1 = nominal)."""
     @property
-    def efficiency(self) -> float: ...
+    def efficiency(self) -> float:
+        """Multiplier of the true gearbox efficiency eta (dimensionless, 1 = nominal)."""
     def __eq__(self, value: object, /) -> bool: ...
     def __reduce__(self) -> tuple[object, tuple[()], None]: ...
 
@@ -894,7 +916,8 @@ class WheeledPlant:
     def dt(self) -> float:
         """Control period (s)."""
     @property
-    def robot(self) -> Robot: ...
+    def robot(self) -> Robot:
+        """The nominal robot (the controller's model)."""
     @property
     def motor(self) -> Motor:
         """Nominal motor (the driver's model)."""
@@ -902,20 +925,26 @@ class WheeledPlant:
     def true_motor(self) -> Motor:
         """The plant's motor: nominal times the multipliers."""
     @property
-    def contact(self) -> Contact: ...
+    def contact(self) -> Contact:
+        """Nominal wheel-ground contact."""
     @property
-    def sensors(self) -> Sensors: ...
+    def sensors(self) -> Sensors:
+        """Sensor configuration."""
     @property
-    def multipliers(self) -> Multipliers: ...
+    def multipliers(self) -> Multipliers:
+        """Multipliers of the true plant's parameters (1 = nominal)."""
     @property
     def battery_voltage(self) -> float:
         """V_b (V)."""
     @property
-    def friction_compensation(self) -> bool: ...
+    def friction_compensation(self) -> bool:
+        """Whether the driver compensates the modelled motor friction."""
     @property
-    def substeps(self) -> int: ...
+    def substeps(self) -> int:
+        """RK4 sub-steps per control period."""
     @property
-    def seed(self) -> int: ...
+    def seed(self) -> int:
+        """Seed of the measurement noise."""
     @property
     def wheel_angle(self) -> _F:
         """True wheel angles (rad), shape (4,), order front_left, front_right, rear_left,

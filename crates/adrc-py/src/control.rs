@@ -242,18 +242,22 @@ impl PyController {
     fn fault_count(&self) -> u64 {
         self.inner.fault_count()
     }
+    /// Raise instead of holding on an invalid or gated measurement.
     #[getter]
     fn strict(&self) -> bool {
         self.inner.policy().strict
     }
+    /// Smallest sample interval used (s), default dt / 2.
     #[getter]
     fn dt_min(&self) -> f64 {
         self.inner.policy().dt_min
     }
+    /// Largest sample interval used (s), default 2 dt.
     #[getter]
     fn dt_max(&self) -> f64 {
         self.inner.policy().dt_max
     }
+    /// Largest accepted |y - prediction| per axis (m, m, rad); inf: off (default).
     #[getter]
     fn innovation_gate(&self) -> f64 {
         self.inner.policy().innovation_gate
@@ -337,50 +341,61 @@ impl PyController {
         Ok(())
     }
 
+    /// The nominal robot the controller uses (M and mu of eq. 7).
     #[getter]
     fn robot(&self) -> PyRobot {
         PyRobot {
             inner: *self.inner.robot(),
         }
     }
+    /// The gains in use (observer C1-C3, filter cut-offs, K1, K2).
     #[getter]
     fn gains(&self) -> PyGains {
         PyGains {
             inner: *self.inner.gains(),
         }
     }
+    /// Control period (s).
     #[getter]
     fn dt(&self) -> f64 {
         self.inner.options().dt
     }
+    /// "implicit" or "explicit".
     #[getter]
     fn observer(&self) -> &'static str {
         self.inner.options().observer.name()
     }
+    /// Whether the disturbance estimate is subtracted in the law (eq. 17).
     #[getter]
     fn rejection(&self) -> bool {
         self.inner.options().rejection
     }
+    /// Observer position estimate (m, m, rad).
     #[getter]
     fn x1_hat<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.position_estimate().as_slice())
     }
+    /// Observer velocity estimate (m/s, m/s, rad/s).
     #[getter]
     fn x2_hat<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.velocity_estimate().as_slice())
     }
+    /// Disturbance estimate Gamma_hat = M C3 LPF(s) of the last step (N, N, N m).
     #[getter]
     fn disturbance<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.disturbance().as_slice())
     }
+    /// Sign term s of the last step, the filter input (dimensionless, in [-1, 1]).
     #[getter]
     fn observer_input<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.sign_term().as_slice())
     }
+    /// Butterworth output of the last step (dimensionless).
     #[getter]
     fn filter_output<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.filter_output().as_slice())
     }
+    /// tau returned by the last step (N, N, N m).
     #[getter]
     fn last_force<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.last_force().as_slice())

@@ -30,6 +30,18 @@ impl PyButterworth {
         Ok(array(py, self.inner.step(&u).as_slice()))
     }
 
+    /// `Butterworth(cutoff=(wx, wy, wt), dt=...)`: cut-offs (rad/s) and period (s).
+    fn __repr__(&self) -> String {
+        let c = self.inner.cutoff();
+        format!(
+            "Butterworth(cutoff=({}, {}, {}), dt={})",
+            c[0],
+            c[1],
+            c[2],
+            self.inner.dt()
+        )
+    }
+
     /// State back to rest.
     fn reset(&mut self) {
         self.inner.reset();

@@ -104,8 +104,27 @@ impl PyDisturbance {
         Ok(array(py, self.inner.at(k, t.0).as_slice()))
     }
 
+    /// The factory call that builds this disturbance, with its parameters (N, s, rad/s, rad).
     fn __repr__(&self) -> String {
-        format!("Disturbance.{}(...)", self.kind())
+        let v = |x: &nalgebra::Vector3<f64>| format!("({}, {}, {})", x[0], x[1], x[2]);
+        match &self.inner {
+            Disturbance::None => "Disturbance.none()".to_owned(),
+            Disturbance::Constant(c) => format!("Disturbance.constant({})", v(c)),
+            Disturbance::Step { time, value } => {
+                format!("Disturbance.step(time={time}, value={})", v(value))
+            }
+            Disturbance::Sine {
+                amplitude,
+                omega,
+                phase,
+            } => format!(
+                "Disturbance.sine(amplitude={}, omega={}, phase={})",
+                v(amplitude),
+                v(omega),
+                v(phase)
+            ),
+            Disturbance::Samples(rows) => format!("<Disturbance.samples: {} rows>", rows.len()),
+        }
     }
 }
 

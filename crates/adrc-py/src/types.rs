@@ -50,38 +50,47 @@ impl PyRobot {
         Ok(Self { inner })
     }
 
+    /// Mass (kg).
     #[getter]
     fn mass(&self) -> f64 {
         self.inner.mass()
     }
+    /// Wheel radius r (m).
     #[getter]
     fn wheel_radius(&self) -> f64 {
         self.inner.wheel_radius()
     }
+    /// d1: distance from the centre to the wheel axes along x (m).
     #[getter]
     fn d1(&self) -> f64 {
         self.inner.d1()
     }
+    /// d2: distance from the centre to the wheel axes along y (m).
     #[getter]
     fn d2(&self) -> f64 {
         self.inner.d2()
     }
+    /// Lever arm d = d1 + d2 (m).
     #[getter]
     fn d(&self) -> f64 {
         self.inner.d()
     }
+    /// Yaw inertia Ip of the platform (kg m^2).
     #[getter]
     fn platform_inertia(&self) -> f64 {
         self.inner.platform_inertia()
     }
+    /// Wheel spin inertia Iw (kg m^2).
     #[getter]
     fn wheel_inertia(&self) -> f64 {
         self.inner.wheel_inertia()
     }
+    /// (mu_x, mu_y, mu_theta) in N s/m, N s/m, N m s/rad.
     #[getter]
     fn friction<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.friction().as_slice())
     }
+    /// Diagonal of M (eq. 7): m + 4 Iw/r^2 twice, Ip + 4 d^2 Iw/r^2 (kg, kg, kg m^2).
     #[getter]
     fn inertia<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.inertia().as_slice())
@@ -179,26 +188,32 @@ impl PyGains {
         Ok(Self { inner })
     }
 
+    /// C1 (1/s).
     #[getter]
     fn c1<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.observer.c1.as_slice())
     }
+    /// C2 (1/s^2).
     #[getter]
     fn c2<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.observer.c2.as_slice())
     }
+    /// C3 (m/s^2 on x, y; rad/s^2 on theta): the largest |M^-1 Gamma| the observer tracks.
     #[getter]
     fn c3<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.observer.c3.as_slice())
     }
+    /// Butterworth cut-offs (rad/s).
     #[getter]
     fn cutoff<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.cutoff.as_slice())
     }
+    /// K1 (1/s^2).
     #[getter]
     fn k1<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.k1.as_slice())
     }
+    /// K2 (1/s).
     #[getter]
     fn k2<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.k2.as_slice())
@@ -265,6 +280,14 @@ impl PyKinematics {
         Self {
             inner: Kinematics::new(&r),
         }
+    }
+
+    /// `Kinematics(wheel_radius=r, d=d1 + d2)`: the two lengths (m) the maps depend on.
+    fn __repr__(&self) -> String {
+        // r and d read back from J* (first entry r/4) and J (first row's last entry -d).
+        let r = 4.0 * self.inner.pseudo_inverse()[(0, 0)];
+        let d = -self.inner.jacobian()[(0, 2)];
+        format!("Kinematics(wheel_radius={r}, d={d})")
     }
 
     #[classattr]
@@ -335,7 +358,7 @@ impl PyKinematics {
         Ok(array(py, f.as_slice()))
     }
 
-    /// World components of body-frame `v` at heading `theta` (rad): R(theta)^T v.
+    /// Body components of world-frame `v` at heading `theta` (rad): R(theta)^T v.
     #[staticmethod]
     fn world_to_body<'py>(
         py: Python<'py>,

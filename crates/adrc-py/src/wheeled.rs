@@ -93,42 +93,52 @@ impl PyMotor {
         Ok(Self { inner })
     }
 
+    /// Armature resistance R (ohm).
     #[getter]
     fn resistance(&self) -> f64 {
         self.inner.resistance
     }
+    /// Torque constant Kt (N m/A).
     #[getter]
     fn torque_constant(&self) -> f64 {
         self.inner.torque_constant
     }
+    /// Back-EMF constant Ke (V s/rad).
     #[getter]
     fn back_emf_constant(&self) -> f64 {
         self.inner.back_emf_constant
     }
+    /// Gear ratio G (dimensionless).
     #[getter]
     fn gear_ratio(&self) -> f64 {
         self.inner.gear_ratio
     }
+    /// Gearbox efficiency eta (dimensionless).
     #[getter]
     fn efficiency(&self) -> f64 {
         self.inner.efficiency
     }
+    /// Coulomb friction tau_c (N m), motor shaft.
     #[getter]
     fn coulomb_friction(&self) -> f64 {
         self.inner.coulomb_friction
     }
+    /// Viscous friction b (N m s/rad), motor shaft.
     #[getter]
     fn viscous_friction(&self) -> f64 {
         self.inner.viscous_friction
     }
+    /// Rotor inertia J_r (kg m^2), motor shaft.
     #[getter]
     fn rotor_inertia(&self) -> f64 {
         self.inner.rotor_inertia
     }
+    /// Friction smoothing speed w_eps (rad/s), motor shaft.
     #[getter]
     fn friction_smoothing(&self) -> f64 {
         self.inner.friction_smoothing
     }
+    /// eta G^2 J_r (kg m^2): the rotor's inertia seen at the wheel.
     #[getter]
     fn reflected_inertia(&self) -> f64 {
         self.inner.reflected_inertia()
@@ -219,18 +229,22 @@ impl PyContact {
         Ok(Self { inner })
     }
 
+    /// Contact friction coefficient mu_c (dimensionless).
     #[getter]
     fn friction(&self) -> f64 {
         self.inner.friction
     }
+    /// Slip-velocity smoothing v_eps (m/s).
     #[getter]
     fn slip_velocity(&self) -> f64 {
         self.inner.slip_velocity
     }
+    /// Roller damping c_r (N s/m).
     #[getter]
     fn roller_damping(&self) -> f64 {
         self.inner.roller_damping
     }
+    /// Gravity g (m/s^2).
     #[getter]
     fn gravity(&self) -> f64 {
         self.inner.gravity
@@ -315,34 +329,42 @@ impl PySensors {
         }
     }
 
+    /// "tracker", "odometry" or "odometry_imu".
     #[getter]
     fn source(&self) -> &'static str {
         self.inner.source.name()
     }
+    /// sigma of x and y (m).
     #[getter]
     fn tracker_noise(&self) -> f64 {
         self.inner.tracker_noise
     }
+    /// sigma of the yaw (rad).
     #[getter]
     fn imu_noise(&self) -> f64 {
         self.inner.imu_noise
     }
+    /// Yaw bias (rad).
     #[getter]
     fn imu_bias(&self) -> f64 {
         self.inner.imu_bias
     }
+    /// Counts per wheel revolution.
     #[getter]
     fn encoder_counts(&self) -> u32 {
         self.inner.encoder_counts
     }
+    /// Speed-estimate window (periods).
     #[getter]
     fn speed_window(&self) -> usize {
         self.inner.speed_window
     }
+    /// Measurement delay (periods).
     #[getter]
     fn delay(&self) -> usize {
         self.inner.delay
     }
+    /// Angle quantization step 2 pi / encoder_counts (rad).
     #[getter]
     fn encoder_step(&self) -> f64 {
         self.inner.encoder_step()
@@ -428,46 +450,57 @@ impl PyMultipliers {
         Ok(Self { inner })
     }
 
+    /// Multiplier of the true mass (dimensionless, 1 = nominal).
     #[getter]
     fn mass(&self) -> f64 {
         self.inner.mass
     }
+    /// Multiplier of the true yaw inertia Ip (dimensionless, 1 = nominal).
     #[getter]
     fn yaw_inertia(&self) -> f64 {
         self.inner.yaw_inertia
     }
+    /// Multiplier of the true wheel inertia Iw (dimensionless, 1 = nominal).
     #[getter]
     fn wheel_inertia(&self) -> f64 {
         self.inner.wheel_inertia
     }
+    /// Multiplier of the true rotor inertia J_r (dimensionless, 1 = nominal).
     #[getter]
     fn rotor_inertia(&self) -> f64 {
         self.inner.rotor_inertia
     }
+    /// Multiplier of the true contact friction mu_c (dimensionless, 1 = nominal).
     #[getter]
     fn contact_friction(&self) -> f64 {
         self.inner.contact_friction
     }
+    /// Multiplier of the true roller damping c_r (dimensionless, 1 = nominal).
     #[getter]
     fn roller_damping(&self) -> f64 {
         self.inner.roller_damping
     }
+    /// Multiplier of the true armature resistance R (dimensionless, 1 = nominal).
     #[getter]
     fn resistance(&self) -> f64 {
         self.inner.resistance
     }
+    /// Multiplier of the true torque constant Kt (dimensionless, 1 = nominal).
     #[getter]
     fn torque_constant(&self) -> f64 {
         self.inner.torque_constant
     }
+    /// Multiplier of the true back-EMF constant Ke (dimensionless, 1 = nominal).
     #[getter]
     fn back_emf_constant(&self) -> f64 {
         self.inner.back_emf_constant
     }
+    /// Multiplier of the true motor friction (tau_c and b) (dimensionless, 1 = nominal).
     #[getter]
     fn motor_friction(&self) -> f64 {
         self.inner.motor_friction
     }
+    /// Multiplier of the true gearbox efficiency eta (dimensionless, 1 = nominal).
     #[getter]
     fn efficiency(&self) -> f64 {
         self.inner.efficiency
@@ -563,119 +596,146 @@ plant_class!(PyWheeledPlant {
         self.inner.advance_voltages(&voltages.0);
     }
 
+    /// Nominal motor (the driver's model).
     #[getter]
     fn motor(&self) -> PyMotor {
         PyMotor {
             inner: self.inner.config().motor,
         }
     }
+    /// The plant's motor: nominal times the multipliers.
     #[getter]
     fn true_motor(&self) -> PyMotor {
         PyMotor {
             inner: *self.inner.true_motor(),
         }
     }
+    /// Nominal wheel-ground contact.
     #[getter]
     fn contact(&self) -> PyContact {
         PyContact {
             inner: self.inner.config().contact,
         }
     }
+    /// Sensor configuration.
     #[getter]
     fn sensors(&self) -> PySensors {
         PySensors {
             inner: self.inner.config().sensors,
         }
     }
+    /// Multipliers of the true plant's parameters (1 = nominal).
     #[getter]
     fn multipliers(&self) -> PyMultipliers {
         PyMultipliers {
             inner: self.inner.config().multipliers,
         }
     }
+    /// V_b (V).
     #[getter]
     fn battery_voltage(&self) -> f64 {
         self.inner.config().battery_voltage
     }
+    /// Whether the driver compensates the modelled motor friction.
     #[getter]
     fn friction_compensation(&self) -> bool {
         self.inner.config().friction_compensation
     }
+    /// RK4 sub-steps per control period.
     #[getter]
     fn substeps(&self) -> usize {
         self.inner.config().substeps
     }
+    /// Seed of the measurement noise.
     #[getter]
     fn seed(&self) -> u64 {
         self.inner.config().seed
     }
+    /// True wheel angles (rad), shape (4,), order front_left, front_right, rear_left, rear_right.
     #[getter]
     fn wheel_angle<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         arr4(py, &self.inner.wheel_angles())
     }
+    /// True wheel rates (rad/s), shape (4,).
     #[getter]
     fn wheel_rate<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         arr4(py, &self.inner.wheel_rates())
     }
+    /// Quantized wheel angles counts * 2 pi / encoder_counts (rad), shape (4,).
     #[getter]
     fn encoder_angle<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         arr4(py, &self.inner.sensors().encoder_angles())
     }
+    /// Encoder counts floor(angle / step), shape (4,).
     #[getter]
     fn encoder_counts<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
         PyArray1::from_slice(py, &self.inner.sensors().counts())
     }
+    /// The driver's wheel speed estimate (rad/s), shape (4,).
     #[getter]
     fn wheel_speed_estimate<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         arr4(py, &self.inner.sensors().wheel_speed())
     }
+    /// Dead-reckoned pose from the encoders (m, m, rad), whatever the pose source.
     #[getter]
     fn odometry<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.sensors().odometry().as_slice())
     }
+    /// Current slip speed along each roller axis ((J nu)_i - r phi'_i) / sqrt 2 (m/s).
     #[getter]
     fn slip<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         arr4(py, &self.inner.slip())
     }
+    /// Armature voltages of the last period (V), shape (4,).
     #[getter]
     fn wheel_voltage<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         let s = self.inner.wheel_signals().unwrap_or_default();
         arr4(py, &s.voltage)
     }
+    /// Armature currents, mean over the last period (A), shape (4,).
     #[getter]
     fn wheel_current<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         let s = self.inner.wheel_signals().unwrap_or_default();
         arr4(py, &s.current)
     }
+    /// Slip speeds, mean over the last period (m/s), shape (4,).
     #[getter]
     fn wheel_slip<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         let s = self.inner.wheel_signals().unwrap_or_default();
         arr4(py, &s.slip)
     }
+    /// Steady speed along x with all motors at the battery voltage (m/s).
     #[getter]
     fn top_speed(&self) -> f64 {
         self.inner.top_speed()
     }
+    /// Largest acceleration along x or y without slip, mu_c g / sqrt 2 (m/s^2).
     #[getter]
     fn slip_acceleration(&self) -> f64 {
         self.inner.slip_acceleration()
     }
+    /// mu_c N per wheel (N).
     #[getter]
     fn traction_limit(&self) -> f64 {
         self.inner.traction_limit()
     }
+    /// No-slip equivalent M of eq. 9 (kg, kg, kg m^2): m + 4 I / r^2, Ip + 4 d^2 I / r^2 with I =
+    /// Iw + eta G^2 J_r + the speed-estimate lag term (docs/plant.md, 5).
     #[getter]
     fn equivalent_inertia<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.equivalent_model().inertia.as_slice())
     }
+    /// No-slip equivalent viscous friction, body frame (N s/m, N s/m, N m s/rad).
     #[getter]
     fn equivalent_friction<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.equivalent_model().friction.as_slice())
     }
+    /// Iw + eta G^2 J_r (kg m^2).
     #[getter]
     fn effective_wheel_inertia(&self) -> f64 {
         self.inner.equivalent_model().wheel_inertia
     }
+    /// Apparent extra wheel inertia of the speed-estimate lag (kg m^2).
     #[getter]
     fn lag_inertia(&self) -> f64 {
         self.inner.equivalent_model().lag_inertia
