@@ -28,6 +28,7 @@ done
 
 declare -A seen=()
 ran=()
+skipped=()
 for py in "${candidates[@]}"; do
     # "3.12 /root/.pyenv/versions/3.12.1" for a CPython >= 3.10, nothing otherwise.
     id="$("$py" -c 'import sys, platform
@@ -38,8 +39,13 @@ if platform.python_implementation() == "CPython" and sys.version_info >= (3, 10)
     seen[$id]=1
     ver="${id%% *}"
     echo "-- CPython $ver ($py)"
-    env="$work/venv-$ver"
-    "$py" -m venv "$env"
+    env="$work/venv-${#seen[@]}-$ver"
+    if ! "$py" -m venv "$env" > "$work/venv.log" 2>&1; then
+        # e.g. a distribution's python3.X without its venv/ensurepip package
+        echo "   skipped: no working venv module ($(tail -n1 "$work/venv.log"))"
+        skipped+=("$ver ($py)")
+        continue
+    fi
     "$env/bin/python" -m pip install --quiet --disable-pip-version-check "$wheel"
     (
         cd "$work"
@@ -75,3 +81,4 @@ done
 
 [ "${#ran[@]}" -gt 0 ] || { echo "no CPython >= 3.10 found" >&2; exit 1; }
 echo "wheel smoke passed on CPython ${ran[*]}"
+[ "${#skipped[@]}" -eq 0 ] || echo "skipped (no venv): ${skipped[*]}"
