@@ -12,6 +12,12 @@ site_dir: site
 strict: true
 exclude_docs: |
   *.py
+# Every link checked: to pages, to anchors, and links mkdocs cannot resolve.
+validation:
+  omitted_files: warn
+  absolute_links: warn
+  unrecognized_links: warn
+  anchors: warn
 
 theme:
   name: material
