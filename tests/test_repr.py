@@ -57,6 +57,13 @@ def test_every_public_method_and_getter_has_a_docstring(cls):
         assert doc and doc.strip(), f"{cls.__name__}.{name} has no docstring"
 
 
+def test_every_module_function_has_a_docstring():
+    functions = [f for n, f in vars(_core).items() if callable(f) and not isinstance(f, type)]
+    assert functions
+    for f in functions:
+        assert (f.__doc__ or "").strip(), f
+
+
 def test_help_shows_the_text():
     assert "N m" in Kinematics.wheel_torques.__doc__
     assert "rad/s" in Kinematics.wheel_rates.__doc__
