@@ -76,9 +76,9 @@ assert out, "empty compare output"
 print(f"   compare --json: ok ({len(out)} top-level keys: {', '.join(sorted(out)[:6])})")
 PY
     )
-    ran+=("$ver")
+    ran+=("$ver ($py)")
 done
 
 [ "${#ran[@]}" -gt 0 ] || { echo "no CPython >= 3.10 found" >&2; exit 1; }
-echo "wheel smoke passed on CPython ${ran[*]}"
+printf "wheel smoke passed on %d interpreters:\n" "${#ran[@]}"; printf "  CPython %s\n" "${ran[@]}"
 [ "${#skipped[@]}" -eq 0 ] || echo "skipped (no venv): ${skipped[*]}"
