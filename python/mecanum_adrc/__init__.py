@@ -32,7 +32,7 @@ from ._core import (
     __version__,
 )
 from .exceptions import InvalidParameterError, InvalidTypeError, MecanumAdrcError, ShapeError
-from .simulation import SimulationResult, simulate
+from .simulation import PlantProtocol, SimulationResult, simulate
 from .status import Status
 
 __all__ = [
@@ -48,6 +48,7 @@ __all__ = [
     "Motor",
     "Multipliers",
     "PaperPlant",
+    "PlantProtocol",
     "Robot",
     "Sensors",
     "ShapeError",
