@@ -12,6 +12,7 @@ import numpy as np
 
 from . import _core, _validate, profiles
 from .config import PLANTS, PROFILE_ORDER, Config, ExperimentConfig
+from .mujoco_plant import MujocoPlant
 
 __all__ = ["make_plant", "make_profile", "make_reference"]
 
@@ -55,8 +56,9 @@ def make_profile(kind: str, exp: ExperimentConfig) -> profiles.Profile:
 
 
 def make_plant(kind: str, config: Config, **options: Any) -> Any:
-    """The plant ``kind`` ("wheeled" or "paper") for the configuration's robot and period;
-    the wheeled plant gets the experiment's sensor set unless ``sensors=`` is given.
+    """The plant ``kind`` ("wheeled", "paper" or "mujoco") for the configuration's robot and
+    period; the wheeled and MuJoCo plants get the experiment's sensor set unless ``sensors=`` is
+    given (the MuJoCo plant needs the optional ``mujoco`` package).
 
     Raises
     ------
@@ -69,10 +71,12 @@ def make_plant(kind: str, config: Config, **options: Any) -> Any:
     dt = config.controller.dt
     if kind == "paper":
         return _core.PaperPlant(config.robot, dt=dt, **options)
-    # kind == "wheeled"
     if "sensors" not in options:
         src = config.experiment.sensors
         options["sensors"] = _core.Sensors.ideal() if src == "ideal" else _core.Sensors(source=src)
+    if kind == "mujoco":
+        return MujocoPlant(config.robot, dt=dt, **options)
+    # kind == "wheeled"
     return _core.WheeledPlant(config.robot, dt=dt, **options)
 
 

@@ -12,7 +12,8 @@ Schema (units in brackets)::
     [gains]       c1 [1/s], c2 [1/s^2], c3 [m/s^2], cutoff [rad/s], k1 [1/s^2], k2 [1/s]
                   (each a number or a list of 3)
     [controller]  dt [s], observer = "implicit" | "explicit", rejection = true | false
-    [experiment]  start, goal [m, m, rad], duration [s], settle [s], plant = "wheeled" | "paper",
+    [experiment]  start, goal [m, m, rad], duration [s], settle [s],
+                  plant = "wheeled" | "paper" | "mujoco" (needs mecanum-adrc[mujoco]),
                   sensors = "odometry_imu" | "tracker" | "odometry" | "ideal" (wheeled plant),
                   profiles = [...], accel_fraction (trapezoid) [-],
                   shaping_rate [N/s], shaping_jerk [N/s^2] (inf: no shaped runs),
@@ -53,7 +54,7 @@ __all__ = [
 #: Profiles of the paper's comparison first, then the extra rows.
 PROFILE_ORDER: tuple[str, ...] = ("step", "trapezoid", "cubic", "quintic", "jerk_limited")
 #: Plant models the experiment can run on.
-PLANTS: tuple[str, ...] = ("wheeled", "paper")
+PLANTS: tuple[str, ...] = ("wheeled", "paper", "mujoco")
 #: Sensor sets of the wheeled plant ("ideal": the exact pose).
 SENSORS: tuple[str, ...] = ("odometry_imu", "tracker", "odometry", "ideal")
 
@@ -86,10 +87,11 @@ class ExperimentConfig:
     settle : float
         Time simulated after the end of the move (s).
     plant : str
-        "wheeled" (DC motors, battery limit, slip, sensors; docs/plant.md; the default) or
-        "paper" (the ideal plant of eq. 9).
+        "wheeled" (DC motors, battery limit, slip, sensors; docs/plant.md; the default),
+        "paper" (the ideal plant of eq. 9) or "mujoco" (rigid bodies with passive rollers in
+        MuJoCo, :mod:`mecanum_adrc.mujoco_plant`; the optional ``mujoco`` package).
     sensors : str
-        Sensor set of the wheeled plant: "odometry_imu" (wheel encoders and an IMU, the
+        Sensor set of the wheeled and MuJoCo plants: "odometry_imu" (wheel encoders and an IMU, the
         paper's prototype; default), "tracker" (external x, y tracker and IMU), "odometry", or
         "ideal" (the exact pose).
     profiles : tuple of str

@@ -17,6 +17,7 @@ import dataclasses
 import math
 import sys
 from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -26,6 +27,7 @@ from . import _core, _validate, metrics
 from ._build import make_plant, make_reference
 from .config import PROFILE_ORDER, Config, default_config, validate_experiment
 from .labels import AXES
+from .simulation import simulate
 
 __all__ = [
     "MonteCarloResult",
@@ -153,7 +155,8 @@ def monte_carlo(
     seed : int
         Seed of the run (>= 0); trial ``i`` is seeded from ``(seed, i)``.
     threads : int, optional
-        Worker threads (default: one per core). The results do not depend on it.
+        Worker threads (default: one per core); worker processes for a plant written in
+        Python (``plant = "mujoco"``). The results do not depend on it.
     randomization : Randomization, optional
         What varies; default :class:`Randomization()`.
     chunk : int, optional
@@ -184,6 +187,8 @@ def monte_carlo(
         rnd = _validate.instance(randomization, "randomization", Randomization, "a Randomization")
     if progress is not None:
         _validate.function(progress, "progress", "callable as progress(done, trials)")
+    if exp.plant in PYTHON_PLANTS:
+        return _python_monte_carlo(cfg, profile, trials, seed, threads, rnd, progress)
     _, ref = make_reference(profile, cfg)
     controller = cfg.make_controller()
     plant = make_plant(exp.plant, cfg)
@@ -205,6 +210,85 @@ def monte_carlo(
         if progress is not None:
             progress(done, trials)
     merged = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+    return MonteCarloResult(profile, seed, rnd, merged)
+
+
+#: Plants written in Python: their trials run in worker processes (:func:`_python_monte_carlo`).
+PYTHON_PLANTS = ("mujoco",)
+
+
+def _python_trial(
+    cfg: Config, profile: str, seed: int, index: int, rnd: Randomization
+) -> dict[str, np.ndarray]:
+    """Trial ``index`` of a Python-plant run: its draws come from ``SeedSequence((seed,
+    index))`` alone (mass, yaw inertia, floor friction, torque limit, sensor-noise seed), so the
+    result does not depend on which process runs it or in which order."""
+    exp = cfg.experiment
+    rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence((seed, index))))
+    u = rng.uniform(-1.0, 1.0, size=4)
+    torque = _core.Motor().stall_wheel_torque(12.0)
+    plant = make_plant(
+        exp.plant,
+        cfg,
+        mass_scale=1.0 + rnd.mass * u[0],
+        inertia_scale=1.0 + rnd.inertia * u[1],
+        friction=0.7 * (1.0 + rnd.friction * u[2]),
+        torque_limit=torque * (1.0 + rnd.motor * u[3]),
+        seed=int(rng.integers(0, 2**63)),
+    )
+    prof, ref = make_reference(profile, cfg)
+    res = simulate(
+        cfg.make_controller(),
+        plant,
+        ref.position,
+        ref.velocity,
+        ref.acceleration,
+        q0=exp.start,
+        anti_windup=exp.anti_windup,
+    )
+    scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
+    summ = metrics.summary(res.time, res.pose, res.pos_ref, exp.start, exp.goal, scale=scale)
+    slip = res.wheel_slip
+    return {
+        "overshoot_pct": summ["overshoot_pct"],
+        "rmse": summ["rmse"],
+        "max_abs_error": summ["max_abs_error"],
+        "final_error": res.pose[-1] - np.asarray(exp.goal),
+        "peak_abs_tau": np.max(np.abs(res.tau), axis=0),
+        "peak_wheel_slip": np.array(np.nan if slip is None else np.max(np.abs(slip))),
+        "peak_voltage": np.array(np.nan),  # torque-driven: no motor voltage
+    }
+
+
+def _python_monte_carlo(
+    cfg: Config,
+    profile: str,
+    trials: int,
+    seed: int,
+    workers: int | None,
+    rnd: Randomization,
+    progress: Callable[[int, int], None] | None,
+) -> MonteCarloResult:
+    """:func:`monte_carlo` for a plant written in Python: each trial in a worker process
+    (``concurrent.futures.ProcessPoolExecutor``, ``workers`` of them, default one per core;
+    1: in this process). Results are bit-identical whatever the worker count. The external
+    disturbance and the noise widths of ``rnd`` are not used (the plant's sensor model draws
+    the noise; no force input); ``peak_voltage`` is NaN (torque-driven motors)."""
+    args = [(cfg, profile, seed, i, rnd) for i in range(trials)]
+    rows: list[dict[str, np.ndarray]] = []
+    if workers == 1:
+        for a in args:
+            rows.append(_python_trial(*a))
+            if progress is not None:
+                progress(len(rows), trials)
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            futures = [pool.submit(_python_trial, *a) for a in args]
+            for f in futures:  # in trial order
+                rows.append(f.result())
+                if progress is not None:
+                    progress(len(rows), trials)
+    merged = {k: np.stack([r[k] for r in rows]) for k in rows[0]}
     return MonteCarloResult(profile, seed, rnd, merged)
 
 
