@@ -256,7 +256,7 @@ def _python_trial(
         "final_error": res.pose[-1] - np.asarray(exp.goal),
         "peak_abs_tau": np.max(np.abs(res.tau), axis=0),
         "peak_wheel_slip": np.array(np.nan if slip is None else np.max(np.abs(slip))),
-        "peak_voltage": np.array(np.nan),  # torque-driven: no motor voltage
+        "peak_voltage": np.array(0.0),  # torque-driven: no voltage (zero, as without wheels)
     }
 
 
@@ -273,7 +273,8 @@ def _python_monte_carlo(
     (``concurrent.futures.ProcessPoolExecutor``, ``workers`` of them, default one per core;
     1: in this process). Results are bit-identical whatever the worker count. The external
     disturbance and the noise widths of ``rnd`` are not used (the plant's sensor model draws
-    the noise; no force input); ``peak_voltage`` is NaN (torque-driven motors)."""
+    the noise; no force input); ``peak_voltage`` is zero (torque-driven motors), as on the
+    plants without wheels."""
     args = [(cfg, profile, seed, i, rnd) for i in range(trials)]
     rows: list[dict[str, np.ndarray]] = []
     if workers == 1:
