@@ -504,6 +504,7 @@ EXEMPT = {
         "InvalidParameterError",
         "InvalidTypeError",
         "MecanumAdrcError",
+        "PlantProtocol",  # a typing.Protocol: not called, tested in test_python_plant.py
         "ShapeError",
         "SimulationResult",
         "Status",
