@@ -12,7 +12,7 @@ Then, for the MuJoCo plant alone: the body twist against ``Kinematics.body_twist
 measured wheel rates after 0.3 s of a small push (1 N, 1 N, 0.05 N m), and the x acceleration
 and slip under a demand of f a* (a* = mu g / sqrt 2, tau = M_eq f a*, M_eq = m + 4 Iw / r^2).
 
-Also the cost of one control period (``advance``, and ``lumped_disturbance`` + ``advance`` for the
+Also the CPU time of one control period (``advance``, and ``lumped_disturbance`` + ``advance`` for the
 MuJoCo plant). Run: ``PYTHONPATH=python python scripts/plant_table.py`` (needs ``mujoco``).
 """
 
@@ -58,12 +58,13 @@ def responses(make):
 def cost(plant, with_gamma=False, periods=2000):
     plant.reset([0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
     tau = np.array([2.0, 1.0, 0.05])
-    t0 = time.perf_counter()
+    # CPU time of this process (the machine is shared: wall time would count the others)
+    t0 = time.process_time()
     for _ in range(periods):
         if with_gamma:
             plant.lumped_disturbance(tau)
         plant.advance(tau)
-    return (time.perf_counter() - t0) / periods * 1e6
+    return (time.process_time() - t0) / periods * 1e6
 
 
 def kinematic_agreement():
