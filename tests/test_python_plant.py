@@ -8,6 +8,11 @@ zero-order-hold solution, is the same system as ``PaperPlant`` (which integrates
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -211,3 +216,21 @@ def test_arrays_still_start_at_their_first_row():
     pos = np.tile([0.1, -0.1, 0.0], (10, 1))
     res = simulate(Controller(), PaperPlant(), pos)
     np.testing.assert_array_equal(res.pose[0], pos[0])
+
+
+def test_the_package_imports_without_mujoco_and_the_plant_says_what_to_install():
+    code = (
+        "import sys; sys.modules['mujoco'] = None\n"  # an import of mujoco now fails
+        "import mecanum_adrc, mecanum_adrc.experiments, mecanum_adrc.montecarlo\n"
+        "from mecanum_adrc.mujoco_plant import MujocoPlant, mjcf\n"
+        "assert '<mujoco' in mjcf()\n"
+        "try:\n"
+        "    MujocoPlant()\n"
+        "except ImportError as exc:\n"
+        "    assert 'mecanum-adrc[mujoco]' in str(exc), exc\n"
+        "else:\n"
+        "    raise AssertionError('no ImportError')\n"
+    )
+    root = Path(__file__).resolve().parents[1]
+    env = {**os.environ, "PYTHONPATH": str(root / "python")}
+    subprocess.run([sys.executable, "-c", code], check=True, env=env)
