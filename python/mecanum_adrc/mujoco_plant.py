@@ -186,7 +186,7 @@ def mjcf(
 
 def _import_mujoco() -> Any:
     try:
-        import mujoco
+        import mujoco  # type: ignore[import-untyped, import-not-found, unused-ignore]
     except ImportError as exc:  # pragma: no cover - exercised only without mujoco
         raise ImportError(
             "MujocoPlant needs the mujoco package: pip install 'mecanum-adrc[mujoco]'"

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, Protocol, cast, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -264,7 +264,8 @@ def simulate(
     _validate.instance(controller, "controller", _core.Controller, "a Controller")
     pos_arr, vel, acc, start = _reference(controller, pos, vel, acc, q0, t_end)
     if isinstance(plant, _CORE_PLANTS):
-        out = _core.simulate(controller, plant, pos_arr, vel, acc, start, anti_windup)
+        q = cast(Any, start)  # read and checked by the binding (its messages name q0)
+        out = _core.simulate(controller, plant, pos_arr, vel, acc, q, anti_windup)
         return SimulationResult(**out)
     missing = [n for n in _PROTOCOL if not (hasattr(type(plant), n) or hasattr(plant, n))]
     if missing:
@@ -338,7 +339,7 @@ def _python_loop(
         applied_rec[k] = applied
         for name in wheels:
             wheel_rec[name][k] = getattr(plant, name)
-    extra: dict[str, Array | None] = dict.fromkeys(_WHEEL_SIGNALS)
+    extra: dict[str, Any] = dict.fromkeys(_WHEEL_SIGNALS)
     if wheels:
         extra = {name: wheel_rec.get(name, np.full((n, 4), np.nan)) for name in _WHEEL_SIGNALS}
     return SimulationResult(
