@@ -34,7 +34,7 @@ from ._core import (
     __version__,
 )
 from .exceptions import InvalidParameterError, InvalidTypeError, MecanumAdrcError, ShapeError
-from .simulation import SimulationResult, simulate
+from .simulation import PlantProtocol, SimulationResult, simulate
 from .status import Status
 
 __all__ = [
@@ -52,6 +52,7 @@ __all__ = [
     "Multipliers",
     "PaperPlant",
     "Pid",
+    "PlantProtocol",
     "Robot",
     "Sensors",
     "ShapeError",

@@ -201,6 +201,10 @@ class _Baseline:
     @property
     def disturbance(self) -> _F:
         """Disturbance estimate (N, N, N m)."""
+    @property
+    def observer_input(self) -> _F:
+        """Innovation of the last step (m, m, rad): the linear ESO's ``y - z1[k|k-1]``, the
+        PID's tracking error."""
 
 @final
 class LinearAdrc(_Baseline):

@@ -81,6 +81,12 @@ macro_rules! baseline_class {
             fn disturbance<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
                 array(py, Control::disturbance(&self.inner).as_slice())
             }
+            /// The controller's innovation of the last step (m, m, rad): the linear ESO's
+            /// `y - z1[k|k-1]`, the PID's tracking error.
+            #[getter]
+            fn observer_input<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+                array(py, Control::observer_input(&self.inner).as_slice())
+            }
 
             fn __copy__(&self) -> Self {
                 self.clone()
