@@ -142,6 +142,8 @@ def test_no_repr_is_the_default_one(cls):
     default = {
         "Butterworth": lambda: Butterworth(10.0, 1e-3),
         "Disturbance": lambda: Disturbance.constant(1.0),
+        "LinearAdrc": lambda: _core.LinearAdrc(observer_bandwidth=100.0, controller_bandwidth=10.0),
+        "Pid": lambda: _core.Pid(bandwidth=10.0),
     }
     obj = default.get(cls.__name__, cls)()
     assert " object at 0x" not in repr(obj)
