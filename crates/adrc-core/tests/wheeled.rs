@@ -69,16 +69,26 @@ fn quintic(n: usize, t_move: f64, goal: [f64; 3]) -> [Vec<f64>; 3] {
     [p, v, a]
 }
 
+/// The plant of the first model, on which the tests of sections 5-7 of `docs/plant.md` were
+/// derived: no rolling resistance, no ripple, the full nominal friction compensated.
+fn legacy() -> WheeledPlantConfig {
+    WheeledPlantConfig {
+        contact: Contact::ideal_rollers(),
+        compensation_fraction: 1.0,
+        ..WheeledPlantConfig::default()
+    }
+}
+
 /// Generous friction, ideal sensors, enough sub-steps for the stiffer contact.
 fn no_slip_config() -> WheeledPlantConfig {
     WheeledPlantConfig {
         sensors: Sensors::ideal(),
         contact: Contact {
             friction: 10.0,
-            ..Contact::default()
+            ..Contact::ideal_rollers()
         },
         substeps: 20,
-        ..Default::default()
+        ..legacy()
     }
 }
 
@@ -334,7 +344,7 @@ fn top_speed_under_the_voltage_limit() {
     for vb in [12.0, 9.0] {
         let cfg = WheeledPlantConfig {
             battery_voltage: vb,
-            ..WheeledPlantConfig::default()
+            ..legacy()
         };
         let m = cfg.motor;
         let w = (m.torque_constant * vb / m.resistance - m.coulomb_friction)
@@ -381,7 +391,7 @@ fn push(a: f64, dir: [f64; 2], periods: usize) -> (WheeledPlant, Vec<[f64; 4]>) 
     let robot = Robot::paper();
     let cfg = WheeledPlantConfig {
         sensors: Sensors::ideal(),
-        ..WheeledPlantConfig::default()
+        ..legacy()
     };
     let mut p = WheeledPlant::new(&robot, cfg, DT).unwrap();
     let m_eq = p.equivalent_model().inertia[0];
@@ -417,7 +427,7 @@ fn onset(ratio: f64) -> f64 {
 #[test]
 fn slip_threshold() {
     let robot = Robot::paper();
-    let c = Contact::default();
+    let c = Contact::ideal_rollers();
     let v_eps = c.slip_velocity;
     let (m, r) = (robot.mass(), robot.wheel_radius());
     let axis = c.friction * c.gravity / SQRT_2;
@@ -488,7 +498,7 @@ fn encoder_quantization() {
     let sensors = Sensors::default();
     let cfg = WheeledPlantConfig {
         sensors,
-        ..WheeledPlantConfig::default()
+        ..legacy()
     };
     let mut p = WheeledPlant::new(&robot, cfg, DT).unwrap();
     let step = TAU / f64::from(sensors.encoder_counts);
@@ -531,7 +541,7 @@ fn pose_noise_statistics() {
     let cfg = WheeledPlantConfig {
         sensors,
         seed: 12345,
-        ..WheeledPlantConfig::default()
+        ..legacy()
     };
     let mut p = WheeledPlant::new(&robot, cfg, DT).unwrap();
     p.reset(&Vector3::new(0.5, -0.3, 0.2), &Vector3::zeros());
@@ -586,7 +596,7 @@ fn measurement_delay() {
             delay: 4,
             ..Sensors::ideal()
         },
-        ..WheeledPlantConfig::default()
+        ..legacy()
     };
     let mut p = WheeledPlant::new(&robot, cfg, DT).unwrap();
     let mut poses = vec![];
@@ -610,10 +620,10 @@ fn odometry_follows_without_slip_and_drifts_with_slip() {
             },
             contact: Contact {
                 friction: 10.0,
-                ..Contact::default()
+                ..Contact::ideal_rollers()
             },
             substeps: 20,
-            ..WheeledPlantConfig::default()
+            ..legacy()
         };
         let mut p = WheeledPlant::new(&robot, cfg, DT).unwrap();
         for _ in 0..1000 {
@@ -626,13 +636,13 @@ fn odometry_follows_without_slip_and_drifts_with_slip() {
         );
     }
     // Slip along x at 1.5 a* (a* = mu_c g / sqrt 2): the wheels turn faster than the body moves.
-    let c = Contact::default();
+    let c = Contact::ideal_rollers();
     let cfg = WheeledPlantConfig {
         sensors: Sensors {
             source: PoseSource::Odometry,
             ..Sensors::ideal()
         },
-        ..WheeledPlantConfig::default()
+        ..legacy()
     };
     let mut p = WheeledPlant::new(&robot, cfg, DT).unwrap();
     let a = 1.5 * c.friction * c.gravity / SQRT_2;
@@ -678,7 +688,7 @@ fn lumped_disturbance_is_the_nominal_residual() {
 #[test]
 fn bad_parameters_are_rejected_with_their_name() {
     let robot = Robot::paper();
-    let base = WheeledPlantConfig::default();
+    let base = legacy();
     let name = |cfg: WheeledPlantConfig, dt: f64| match WheeledPlant::new(&robot, cfg, dt) {
         Err(
             AdrcError::NonFinite { name, .. }
@@ -858,7 +868,7 @@ fn advance_and_measure_do_not_allocate() {
                 delay: 3,
                 ..Sensors::default()
             },
-            ..WheeledPlantConfig::default()
+            ..legacy()
         };
         let mut c = Controller::new(robot, Gains::paper(), ControllerOptions::default()).unwrap();
         let mut p = WheeledPlant::new(&robot, cfg, DT).unwrap();
@@ -893,7 +903,7 @@ fn cost_of_advance() {
     for substeps in [10, 20] {
         let cfg = WheeledPlantConfig {
             substeps,
-            ..WheeledPlantConfig::default()
+            ..legacy()
         };
         let mut p = WheeledPlant::new(&robot, cfg, DT).unwrap();
         let mut c = Controller::new(robot, Gains::paper(), ControllerOptions::default()).unwrap();
@@ -923,7 +933,7 @@ fn cost_of_advance() {
 #[test]
 fn non_finite_inputs_do_not_panic() {
     let robot = Robot::paper();
-    let mut p = WheeledPlant::new(&robot, WheeledPlantConfig::default(), DT).unwrap();
+    let mut p = WheeledPlant::new(&robot, legacy(), DT).unwrap();
     p.advance_voltages(&[f64::INFINITY, f64::NEG_INFINITY, 0.0, 1.0]);
     assert_eq!(p.wheel_signals().unwrap().voltage, [12.0, -12.0, 0.0, 1.0]);
     for _ in 0..5 {

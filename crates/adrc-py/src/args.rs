@@ -41,7 +41,8 @@ pub mod n {
     use super::Name;
     #[rustfmt::skip]
     names!(
-        acc, acc_ref, amplitude, anti_windup, back_emf_constant, battery_voltage, body_twist, c1,
+        acc, acc_ref, amplitude, breakaway, compensation_fraction, presliding, ripple, rollers,
+        roller_resistance, rolling, rolling_resistance, stribeck_velocity, anti_windup, back_emf_constant, battery_voltage, body_twist, c1,
         c2, c3, contact, contact_friction, controller, coulomb_friction, cutoff, d1, d2,
         disturbance, dt, dt_max, dt_min, efficiency, first, friction, friction_compensation,
         friction_error, friction_smoothing, full, gains, gear_ratio, goal, gravity, held_scale,

@@ -15,10 +15,11 @@ use crate::plant::PlantArg;
 #[pyo3(signature = (controller, plant, pos, vel, acc, *, start, goal, held_scale, trials,
     seed=Count::of(0), first=Count::of(0), threads=None, mass=Real::of(0.0),
     inertia=Real::of(0.0), friction=Real::of(0.0), motor=Real::of(0.0),
-    disturbance=None, noise=None),
+    disturbance=None, noise=None, rolling=Real::of(Randomization::DEFAULT_ROLLING),
+    ripple=Real::of(Randomization::DEFAULT_RIPPLE)),
     text_signature = "(controller, plant, pos, vel, acc, *, start, goal, held_scale, trials, \
     seed=0, first=0, threads=None, mass=0.0, inertia=0.0, friction=0.0, motor=0.0, \
-    disturbance=None, noise=None)")]
+    disturbance=None, noise=None, rolling=0.5, ripple=0.5)")]
 #[allow(clippy::too_many_arguments)]
 pub fn monte_carlo_trials<'py>(
     py: Python<'py>,
@@ -40,16 +41,21 @@ pub fn monte_carlo_trials<'py>(
     motor: Real<n::motor>,
     disturbance: Option<PerAxis<n::disturbance>>,
     noise: Option<PerAxis<n::noise>>,
+    rolling: Real<n::rolling>,
+    ripple: Real<n::ripple>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let mv = core(Move::new(start.0, goal.0, held_scale.0))?;
-    let rnd = core(Randomization::new(
-        mass.0,
-        inertia.0,
-        friction.0,
-        motor.0,
-        disturbance.map_or([0.0; 3], |d| d.0),
-        noise.map_or([0.0; 3], |x| x.0),
-    ))?;
+    let rnd = core(
+        Randomization::new(
+            mass.0,
+            inertia.0,
+            friction.0,
+            motor.0,
+            disturbance.map_or([0.0; 3], |d| d.0),
+            noise.map_or([0.0; 3], |x| x.0),
+        )
+        .and_then(|r| r.with_rolling(rolling.0, ripple.0)),
+    )?;
     let (ctrl, prototype) = (controller.0, plant.0);
     let (p, v, a) = (pos.0, vel.0, acc.0);
     let range = core(adrc_core::sim::montecarlo::trial_range(
@@ -85,6 +91,10 @@ pub fn monte_carlo_trials<'py>(
     out.set_item(
         "peak_voltage",
         PyArray1::from_vec(py, rows.iter().map(|r| r.peak_voltage).collect()),
+    )?;
+    out.set_item(
+        "failed",
+        PyArray1::from_vec(py, rows.iter().map(|r| r.failed).collect()),
     )?;
     Ok(out)
 }

@@ -201,12 +201,22 @@ pub struct PyContact {
 #[pymethods]
 impl PyContact {
     #[new]
-    #[pyo3(signature = (*, friction=None, slip_velocity=None, roller_damping=None, gravity=None))]
+    #[pyo3(signature = (*, friction=None, slip_velocity=None, roller_damping=None, gravity=None,
+        rolling_resistance=None, roller_resistance=None, breakaway=None, stribeck_velocity=None,
+        presliding=None, rollers=None, ripple=None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         friction: Option<Real<n::friction>>,
         slip_velocity: Option<Real<n::slip_velocity>>,
         roller_damping: Option<Real<n::roller_damping>>,
         gravity: Option<Real<n::gravity>>,
+        rolling_resistance: Option<Real<n::rolling_resistance>>,
+        roller_resistance: Option<Real<n::roller_resistance>>,
+        breakaway: Option<Real<n::breakaway>>,
+        stribeck_velocity: Option<Real<n::stribeck_velocity>>,
+        presliding: Option<Real<n::presliding>>,
+        rollers: Option<Count<n::rollers>>,
+        ripple: Option<Real<n::ripple>>,
     ) -> PyResult<Self> {
         let d = Contact::default();
         let inner = Contact {
@@ -214,6 +224,13 @@ impl PyContact {
             slip_velocity: slip_velocity.map_or(d.slip_velocity, |v| v.0),
             roller_damping: roller_damping.map_or(d.roller_damping, |v| v.0),
             gravity: gravity.map_or(d.gravity, |v| v.0),
+            rolling_resistance: rolling_resistance.map_or(d.rolling_resistance, |v| v.0),
+            roller_resistance: roller_resistance.map_or(d.roller_resistance, |v| v.0),
+            breakaway: breakaway.map_or(d.breakaway, |v| v.0),
+            stribeck_velocity: stribeck_velocity.map_or(d.stribeck_velocity, |v| v.0),
+            presliding: presliding.map_or(d.presliding, |v| v.0),
+            rollers: rollers.map_or(d.rollers, |v| u32::try_from(v.0).unwrap_or(u32::MAX)),
+            ripple: ripple.map_or(d.ripple, |v| v.0),
         };
         core(inner.validate())?;
         Ok(Self { inner })
@@ -235,6 +252,42 @@ impl PyContact {
     fn gravity(&self) -> f64 {
         self.inner.gravity
     }
+    #[getter]
+    fn rolling_resistance(&self) -> f64 {
+        self.inner.rolling_resistance
+    }
+    #[getter]
+    fn roller_resistance(&self) -> f64 {
+        self.inner.roller_resistance
+    }
+    #[getter]
+    fn breakaway(&self) -> f64 {
+        self.inner.breakaway
+    }
+    #[getter]
+    fn stribeck_velocity(&self) -> f64 {
+        self.inner.stribeck_velocity
+    }
+    #[getter]
+    fn presliding(&self) -> f64 {
+        self.inner.presliding
+    }
+    #[getter]
+    fn rollers(&self) -> u32 {
+        self.inner.rollers
+    }
+    #[getter]
+    fn ripple(&self) -> f64 {
+        self.inner.ripple
+    }
+
+    /// The contact of the first model: no rolling resistance, no ripple.
+    #[staticmethod]
+    fn ideal_rollers() -> Self {
+        Self {
+            inner: Contact::ideal_rollers(),
+        }
+    }
 
     fn __eq__(&self, other: &Self) -> bool {
         self.inner == other.inner
@@ -243,8 +296,20 @@ impl PyContact {
     fn __repr__(&self) -> String {
         let c = &self.inner;
         format!(
-            "Contact(friction={}, slip_velocity={}, roller_damping={}, gravity={})",
-            c.friction, c.slip_velocity, c.roller_damping, c.gravity
+            "Contact(friction={}, slip_velocity={}, roller_damping={}, gravity={}, \
+             rolling_resistance={}, roller_resistance={}, breakaway={}, stribeck_velocity={}, \
+             presliding={}, rollers={}, ripple={})",
+            c.friction,
+            c.slip_velocity,
+            c.roller_damping,
+            c.gravity,
+            c.rolling_resistance,
+            c.roller_resistance,
+            c.breakaway,
+            c.stribeck_velocity,
+            c.presliding,
+            c.rollers,
+            c.ripple
         )
     }
 
@@ -257,6 +322,13 @@ impl PyContact {
         kw.set_item("slip_velocity", c.slip_velocity)?;
         kw.set_item("roller_damping", c.roller_damping)?;
         kw.set_item("gravity", c.gravity)?;
+        kw.set_item("rolling_resistance", c.rolling_resistance)?;
+        kw.set_item("roller_resistance", c.roller_resistance)?;
+        kw.set_item("breakaway", c.breakaway)?;
+        kw.set_item("stribeck_velocity", c.stribeck_velocity)?;
+        kw.set_item("presliding", c.presliding)?;
+        kw.set_item("rollers", c.rollers)?;
+        kw.set_item("ripple", c.ripple)?;
         reduce_kw(slf, kw)
     }
 }
@@ -395,8 +467,9 @@ impl PyMultipliers {
     #[new]
     #[pyo3(signature = (*, mass=Real::of(1.0), yaw_inertia=Real::of(1.0), wheel_inertia=Real::of(1.0), rotor_inertia=Real::of(1.0),
         contact_friction=Real::of(1.0), roller_damping=Real::of(1.0), resistance=Real::of(1.0), torque_constant=Real::of(1.0),
-        back_emf_constant=Real::of(1.0), motor_friction=Real::of(1.0), efficiency=Real::of(1.0)),
-        text_signature = "(*, mass=1.0, yaw_inertia=1.0, wheel_inertia=1.0, rotor_inertia=1.0, contact_friction=1.0, roller_damping=1.0, resistance=1.0, torque_constant=1.0, back_emf_constant=1.0, motor_friction=1.0, efficiency=1.0)")]
+        back_emf_constant=Real::of(1.0), motor_friction=Real::of(1.0), efficiency=Real::of(1.0),
+        rolling_resistance=Real::of(1.0), ripple=Real::of(1.0)),
+        text_signature = "(*, mass=1.0, yaw_inertia=1.0, wheel_inertia=1.0, rotor_inertia=1.0, contact_friction=1.0, roller_damping=1.0, resistance=1.0, torque_constant=1.0, back_emf_constant=1.0, motor_friction=1.0, efficiency=1.0, rolling_resistance=1.0, ripple=1.0)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         mass: Real<n::mass>,
@@ -410,8 +483,12 @@ impl PyMultipliers {
         back_emf_constant: Real<n::back_emf_constant>,
         motor_friction: Real<n::motor_friction>,
         efficiency: Real<n::efficiency>,
+        rolling_resistance: Real<n::rolling_resistance>,
+        ripple: Real<n::ripple>,
     ) -> PyResult<Self> {
         let inner = Multipliers {
+            rolling_resistance: rolling_resistance.0,
+            ripple: ripple.0,
             mass: mass.0,
             yaw_inertia: yaw_inertia.0,
             wheel_inertia: wheel_inertia.0,
@@ -472,6 +549,14 @@ impl PyMultipliers {
     fn efficiency(&self) -> f64 {
         self.inner.efficiency
     }
+    #[getter]
+    fn rolling_resistance(&self) -> f64 {
+        self.inner.rolling_resistance
+    }
+    #[getter]
+    fn ripple(&self) -> f64 {
+        self.inner.ripple
+    }
 
     fn __eq__(&self, other: &Self) -> bool {
         self.inner == other.inner
@@ -479,7 +564,7 @@ impl PyMultipliers {
 
     fn __repr__(&self) -> String {
         let m = &self.inner;
-        format!("Multipliers(mass={}, yaw_inertia={}, wheel_inertia={}, rotor_inertia={}, contact_friction={}, roller_damping={}, resistance={}, torque_constant={}, back_emf_constant={}, motor_friction={}, efficiency={})", m.mass, m.yaw_inertia, m.wheel_inertia, m.rotor_inertia, m.contact_friction, m.roller_damping, m.resistance, m.torque_constant, m.back_emf_constant, m.motor_friction, m.efficiency)
+        format!("Multipliers(mass={}, yaw_inertia={}, wheel_inertia={}, rotor_inertia={}, contact_friction={}, roller_damping={}, resistance={}, torque_constant={}, back_emf_constant={}, motor_friction={}, efficiency={}, rolling_resistance={}, ripple={})", m.mass, m.yaw_inertia, m.wheel_inertia, m.rotor_inertia, m.contact_friction, m.roller_damping, m.resistance, m.torque_constant, m.back_emf_constant, m.motor_friction, m.efficiency, m.rolling_resistance, m.ripple)
     }
 
     fn __reduce__<'py>(
@@ -498,6 +583,8 @@ impl PyMultipliers {
         kw.set_item("back_emf_constant", m.back_emf_constant)?;
         kw.set_item("motor_friction", m.motor_friction)?;
         kw.set_item("efficiency", m.efficiency)?;
+        kw.set_item("rolling_resistance", m.rolling_resistance)?;
+        kw.set_item("ripple", m.ripple)?;
         reduce_kw(slf, kw)
     }
 }
@@ -525,10 +612,11 @@ plant_class!(PyWheeledPlant {
     #[new]
     #[pyo3(signature = (robot=None, *, dt=Real::of(adrc_core::ControllerOptions::DEFAULT_DT),
         motor=None, contact=None, sensors=None, multipliers=None,
-        battery_voltage=None, friction_compensation=Flag::of(true), substeps=None, seed=None),
+        battery_voltage=None, friction_compensation=Flag::of(true), compensation_fraction=None,
+        substeps=None, seed=None),
         text_signature = "(robot=None, *, dt=0.001, motor=None, contact=None, sensors=None, \
-        multipliers=None, battery_voltage=12.0, friction_compensation=True, substeps=10, \
-        seed=0)")]
+        multipliers=None, battery_voltage=12.0, friction_compensation=True, \
+        compensation_fraction=0.5, substeps=10, seed=0)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         robot: Option<Obj<PyRobot, n::robot>>,
@@ -539,6 +627,7 @@ plant_class!(PyWheeledPlant {
         multipliers: Option<Obj<PyMultipliers, n::multipliers>>,
         battery_voltage: Option<Real<n::battery_voltage>>,
         friction_compensation: Flag<n::friction_compensation>,
+        compensation_fraction: Option<Real<n::compensation_fraction>>,
         substeps: Option<Count<n::substeps>>,
         seed: Option<Count<n::seed>>,
     ) -> PyResult<Self> {
@@ -551,6 +640,7 @@ plant_class!(PyWheeledPlant {
             multipliers: multipliers.map_or(d.multipliers, |m| m.0),
             battery_voltage: battery_voltage.map_or(d.battery_voltage, |v| v.0),
             friction_compensation: friction_compensation.0,
+            compensation_fraction: compensation_fraction.map_or(d.compensation_fraction, |v| v.0),
             substeps: substeps.map_or(d.substeps, |s| usize::try_from(s.0).unwrap_or(usize::MAX)),
             seed: seed.map_or(d.seed, |s| s.0),
         };
@@ -600,6 +690,10 @@ plant_class!(PyWheeledPlant {
     #[getter]
     fn friction_compensation(&self) -> bool {
         self.inner.config().friction_compensation
+    }
+    #[getter]
+    fn compensation_fraction(&self) -> f64 {
+        self.inner.config().compensation_fraction
     }
     #[getter]
     fn substeps(&self) -> usize {

@@ -195,13 +195,16 @@ impl Motor {
 
     /// Inverse model of the driver: the voltage (V, unsaturated) that delivers wheel torque `t`
     /// (N m) at the measured wheel rate `w` (rad/s), `V = R i + Ke w_m` with
-    /// `i = (t / (eta G) + f(w_m)) / Kt`; the friction term only when `compensate`.
+    /// `i = (t / (eta G) + f_c f(w_m)) / Kt`, with the compensated fraction `f_c` of the
+    /// nominal friction (`compensation`, in [0, 1]; 0 leaves the friction term out).
     #[inline]
-    pub fn voltage_for(&self, t: f64, w: f64, compensate: bool) -> f64 {
+    pub fn voltage_for(&self, t: f64, w: f64, compensation: f64) -> f64 {
         let wm = self.gear_ratio * w;
         let mut tm = t / (self.efficiency * self.gear_ratio);
-        if compensate {
+        if compensation == 1.0 {
             tm += self.friction(wm);
+        } else if compensation != 0.0 {
+            tm += compensation * self.friction(wm);
         }
         self.resistance * tm / self.torque_constant + self.back_emf_constant * wm
     }
@@ -209,11 +212,13 @@ impl Motor {
     /// The exact inverse of [`Self::voltage_for`]: the wheel torque (N m) the driver's model
     /// expects from voltage `v` at the measured rate `w`.
     #[inline]
-    pub fn expected_torque(&self, v: f64, w: f64, compensate: bool) -> f64 {
+    pub fn expected_torque(&self, v: f64, w: f64, compensation: f64) -> f64 {
         let wm = self.gear_ratio * w;
         let mut tm = self.torque_constant * (v - self.back_emf_constant * wm) / self.resistance;
-        if compensate {
+        if compensation == 1.0 {
             tm -= self.friction(wm);
+        } else if compensation != 0.0 {
+            tm -= compensation * self.friction(wm);
         }
         self.efficiency * self.gear_ratio * tm
     }
@@ -224,9 +229,10 @@ impl Motor {
     }
 
     /// Speed-dependence of the delivered torque at fixed voltage, at the wheel:
-    /// `eta G² (Kt Ke / R + b)` (N m s/rad); with `viscous = false` the back-EMF part only.
-    pub fn emf_damping(&self, viscous: bool) -> f64 {
-        let b = if viscous { self.viscous_friction } else { 0.0 };
+    /// `eta G² (Kt Ke / R + f b)` (N m s/rad) with the fraction `f` in [0, 1] of the viscous
+    /// friction (1: all of it; 0: the back-EMF part only).
+    pub fn emf_damping(&self, viscous: f64) -> f64 {
+        let b = viscous * self.viscous_friction;
         self.efficiency
             * self.gear_ratio
             * self.gear_ratio
@@ -331,14 +337,14 @@ mod tests {
     #[test]
     fn inverse_model_inverts() {
         let m = Motor::default();
-        for comp in [false, true] {
+        for comp in [0.0, 0.5, 1.0] {
             for (t, w) in [(0.3, 5.0), (-0.2, -10.0), (0.05, 0.0)] {
                 let v = m.voltage_for(t, w, comp);
                 assert!((m.expected_torque(v, w, comp) - t).abs() < 1e-12);
             }
         }
         // With compensation and the true speed the forward model delivers the demand.
-        let v = m.voltage_for(0.4, 12.0, true);
+        let v = m.voltage_for(0.4, 12.0, 1.0);
         assert!((m.wheel_torque(v, 12.0).0 - 0.4).abs() < 1e-12);
     }
 

@@ -9,11 +9,11 @@
 
 use nalgebra::Vector3;
 
-use super::contact::{Contact, WheelGeometry};
+use super::contact::{Contact, Resistance, WheelGeometry};
 use super::motor::{Motor, MotorCoefficients};
 use super::sensors::{SensorState, Sensors};
 use super::{Plant, WheelSignals};
-use crate::error::{period, positive, AdrcError, Result};
+use crate::error::{period, positive, within, AdrcError, Result};
 use crate::model::kinematics::{body_to_world, world_to_body, Kinematics};
 use crate::model::Robot;
 use crate::num::smooth_sign;
@@ -44,6 +44,10 @@ pub struct Multipliers {
     pub motor_friction: f64,
     /// Gearbox efficiency eta (the product must stay <= 1).
     pub efficiency: f64,
+    /// Rolling resistance of the wheels and of the rollers (c_w and c_n together).
+    pub rolling_resistance: f64,
+    /// Roller ripple amplitude (the product must stay below `Contact::MAX_RIPPLE`).
+    pub ripple: f64,
 }
 
 impl Default for Multipliers {
@@ -60,6 +64,8 @@ impl Default for Multipliers {
             back_emf_constant: 1.0,
             motor_friction: 1.0,
             efficiency: 1.0,
+            rolling_resistance: 1.0,
+            ripple: 1.0,
         }
     }
 }
@@ -82,6 +88,8 @@ impl Multipliers {
             ("back_emf_constant", self.back_emf_constant),
             ("motor_friction", self.motor_friction),
             ("efficiency", self.efficiency),
+            ("rolling_resistance", self.rolling_resistance),
+            ("ripple", self.ripple),
         ] {
             positive(name, x)?;
         }
@@ -102,8 +110,11 @@ pub struct WheeledPlantConfig {
     pub multipliers: Multipliers,
     /// Battery voltage V_b (V): armature voltages are clipped to [-V_b, V_b].
     pub battery_voltage: f64,
-    /// The driver adds the nominal motor friction to the current demand.
+    /// The driver adds (a fraction of) the nominal motor friction to the current demand.
     pub friction_compensation: bool,
+    /// The fraction f_c in [0, 1] of the nominal motor friction the driver compensates when
+    /// `friction_compensation` is on (`docs/plant.md`, 2.2).
+    pub compensation_fraction: f64,
     /// RK4 sub-steps per control period (>= 1).
     pub substeps: usize,
     /// Seed of the sensor noise.
@@ -117,6 +128,19 @@ impl WheeledPlantConfig {
     pub const DEFAULT_SUBSTEPS: usize = 10;
     /// Largest RK4 step times the stiffest rate of the model (RK4's real-axis limit is 2.785).
     pub const MAX_STIFFNESS_STEP: f64 = 2.5;
+    /// Default compensated friction fraction: 0.5, the lowest true/nominal motor-friction ratio
+    /// of the Monte-Carlo range (+-50 %): the driver never compensates more friction than the
+    /// least-friction motor has (`docs/heading-loss.md`).
+    pub const DEFAULT_COMPENSATION_FRACTION: f64 = 0.5;
+
+    /// The compensated fraction in effect: `compensation_fraction`, or 0 with compensation off.
+    pub fn compensation(&self) -> f64 {
+        if self.friction_compensation {
+            self.compensation_fraction
+        } else {
+            0.0
+        }
+    }
 }
 
 impl Default for WheeledPlantConfig {
@@ -128,6 +152,7 @@ impl Default for WheeledPlantConfig {
             multipliers: Multipliers::default(),
             battery_voltage: Self::DEFAULT_BATTERY_VOLTAGE,
             friction_compensation: true,
+            compensation_fraction: Self::DEFAULT_COMPENSATION_FRACTION,
             substeps: Self::DEFAULT_SUBSTEPS,
             seed: 0,
         }
@@ -164,6 +189,13 @@ struct Truth {
     inv_ip: f64,
     inv_iw: f64,
     inv_v_eps: f64,
+    /// Rolling resistance of the wheel (force at the rim) and of the free rollers.
+    wheel_rolling: Resistance,
+    roller_rolling: Resistance,
+    rolling: bool,
+    /// Ripple amplitude a and rollers per wheel n_r.
+    ripple: f64,
+    rollers: f64,
 }
 
 /// Per-wheel outputs of one evaluation of the dynamics.
@@ -173,7 +205,9 @@ struct Aux {
     slip: [f64; 4],
 }
 
-type State = [f64; 14];
+/// Pose, velocity, wheel angles and rates (14), then the rolling resistances of the wheels
+/// (14..18) and of the rollers (18..22).
+type State = [f64; 22];
 
 #[inline]
 fn axpy(x: &State, a: f64, k: &State) -> State {
@@ -218,6 +252,13 @@ impl WheeledPlant {
         config.contact.validate()?;
         config.multipliers.validate()?;
         super::substeps(config.substeps)?;
+        within(
+            "compensation_fraction",
+            config.compensation_fraction,
+            0.0,
+            1.0,
+            "",
+        )?;
         let k = &config.multipliers;
         let nominal = &config.motor;
         let motor = Motor {
@@ -244,6 +285,21 @@ impl WheeledPlant {
         let c = &config.contact;
         let ip = robot.platform_inertia() * k.yaw_inertia;
         let iw = robot.wheel_inertia() * k.wheel_inertia + motor.reflected_inertia();
+        let ripple = c.ripple * k.ripple;
+        if ripple >= Contact::MAX_RIPPLE {
+            return Err(AdrcError::OutOfRange {
+                name: "ripple",
+                expected: format!(
+                    "< {} / contact ripple = {} (multiplier)",
+                    Contact::MAX_RIPPLE,
+                    Contact::MAX_RIPPLE / c.ripple
+                ),
+                value: k.ripple,
+            });
+        }
+        let load = m * c.gravity / 4.0;
+        let wheel_rolling = Resistance::new(c.rolling_resistance * k.rolling_resistance * load, c);
+        let roller_rolling = Resistance::new(c.roller_resistance * k.rolling_resistance * load, c);
         let truth = Truth {
             m,
             ip,
@@ -257,6 +313,11 @@ impl WheeledPlant {
             inv_ip: 1.0 / ip,
             inv_iw: 1.0 / iw,
             inv_v_eps: 1.0 / c.slip_velocity,
+            wheel_rolling,
+            roller_rolling,
+            rolling: c.has_rolling_resistance(),
+            ripple,
+            rollers: f64::from(c.rollers),
         };
         let h = dt / config.substeps as f64;
         let rate = Self::stiffest_rate(robot, &truth);
@@ -283,7 +344,7 @@ impl WheeledPlant {
             truth,
             m_nom: robot.inertia(),
             mu_nom: robot.friction(),
-            x: [0.0; 14],
+            x: [0.0; 22],
             sensors,
             signals: WheelSignals::default(),
         };
@@ -302,7 +363,17 @@ impl WheeledPlant {
         let mo = &t.motor;
         let g2 = mo.efficiency * mo.gear_ratio * mo.gear_ratio;
         let coulomb = g2 * mo.coulomb_friction / (mo.friction_smoothing * t.iw);
-        slip + coulomb + mo.emf_damping(true) / t.iw
+        // Rolling resistance while rolling relaxes at sigma |v| / g <= |v| / x_0; bounded with
+        // |v| <= twice the rim's no-load speed at 14 V.
+        let rolling = if t.rolling {
+            2.0 * r
+                * mo.no_load_wheel_rate(14.0).abs()
+                * t.wheel_rolling.sigma.max(t.roller_rolling.sigma)
+                / t.wheel_rolling.kinetic.max(t.roller_rolling.kinetic)
+        } else {
+            0.0
+        };
+        slip + coulomb + mo.emf_damping(1.0) / t.iw + rolling
     }
 
     /// Derivative of the state under the armature voltages `v`, with the per-wheel current and
@@ -314,16 +385,34 @@ impl WheeledPlant {
         let (sn, cs) = x[2].sin_cos();
         let (vx, vy, w) = (cs * x[3] + sn * x[4], -sn * x[3] + cs * x[4], x[5]);
         let (mut fx, mut fy, mut mz) = (0.0, 0.0, 0.0);
-        let mut dx = [0.0; 14];
+        let mut dx = [0.0; 22];
         let mut aux = Aux::default();
         for i in 0..4 {
             let phid = x[10 + i];
-            let (st, sl) = g.contact_velocity(i, vx, vy, w, phid);
+            let r = if t.ripple != 0.0 {
+                g.r * (1.0 + t.ripple * (t.rollers * x[6 + i]).cos())
+            } else {
+                g.r
+            };
+            let (st, sl) = if t.ripple != 0.0 {
+                g.contact_velocity_rim(i, vx, vy, w, r * phid)
+            } else {
+                g.contact_velocity(i, vx, vy, w, phid)
+            };
             let ft = -t.traction * smooth_sign(st * t.inv_v_eps);
-            let (cx, cy) = g.force(i, ft, -t.c_r * sl);
             let (tw, cur) = t.coefficients.wheel_torque(v[i], phid);
+            let (cx, cy, tw) = if t.rolling {
+                let (rw, rn) = (x[14 + i], x[18 + i]);
+                dx[14 + i] = t.wheel_rolling.rate(rw, r * phid);
+                dx[18 + i] = t.roller_rolling.rate(rn, sl);
+                let (cx, cy) = g.force(i, ft, -t.c_r * sl - rn);
+                (cx, cy, tw - r * rw)
+            } else {
+                let (cx, cy) = g.force(i, ft, -t.c_r * sl);
+                (cx, cy, tw)
+            };
             dx[6 + i] = phid;
-            dx[10 + i] = (tw - g.r * cx) * t.inv_iw;
+            dx[10 + i] = (tw - r * cx) * t.inv_iw;
             fx += cx;
             fy += cy;
             mz += g.px[i] * cy - g.py[i] * cx;
@@ -347,7 +436,7 @@ impl WheeledPlant {
         let theta = self.sensors.measurement()[2];
         let demand = self.kin.wheel_torques_world(tau, theta);
         let speed = self.sensors.wheel_speed();
-        let (motor, comp) = (&self.config.motor, self.config.friction_compensation);
+        let (motor, comp) = (&self.config.motor, self.config.compensation());
         let vb = self.config.battery_voltage;
         let mut v = [0.0; 4];
         let mut delivered = demand;
@@ -385,7 +474,7 @@ impl WheeledPlant {
             let (k2, _) = self.deriv(&axpy(&x, 0.5 * h, &k1), v);
             let (k3, _) = self.deriv(&axpy(&x, 0.5 * h, &k2), v);
             let (k4, _) = self.deriv(&axpy(&x, h, &k3), v);
-            for s in 0..14 {
+            for s in 0..22 {
                 x[s] += h / 6.0 * (k1[s] + 2.0 * k2[s] + 2.0 * k3[s] + k4[s]);
             }
         }
@@ -469,14 +558,17 @@ impl WheeledPlant {
         let t = &self.truth;
         let r2 = self.geo.r * self.geo.r;
         let d = self.robot.d();
-        let comp = self.config.friction_compensation;
+        let comp = self.config.compensation();
         let window = self.config.sensors.speed_window as f64;
         let lag = t.motor.emf_damping(comp) * (window + 1.0) * self.dt / 2.0;
         let i = t.iw + lag;
         let d1 = self.robot.d1();
         let mut friction = Vector3::new(0.0, 8.0 * t.c_r, 8.0 * t.c_r * d1 * d1);
-        if !comp {
-            let b = t.motor.efficiency * t.motor.gear_ratio.powi(2) * t.motor.viscous_friction;
+        if comp < 1.0 {
+            let b = (1.0 - comp)
+                * t.motor.efficiency
+                * t.motor.gear_ratio.powi(2)
+                * t.motor.viscous_friction;
             friction += 4.0 * b / r2 * Vector3::new(1.0, 1.0, d * d);
         }
         EquivalentModel {
@@ -505,10 +597,10 @@ impl Plant for WheeledPlant {
     /// angle 0; sensors and noise back to their initial state (same seed, same noise).
     fn reset(&mut self, q0: &Vector3<f64>, v0: &Vector3<f64>) {
         let rates = self.kin.wheel_rates(&world_to_body(v0, q0[2]));
-        let mut x = [0.0; 14];
+        let mut x = [0.0; 22];
         x[..3].copy_from_slice(q0.as_slice());
         x[3..6].copy_from_slice(v0.as_slice());
-        x[10..].copy_from_slice(rates.as_slice());
+        x[10..14].copy_from_slice(rates.as_slice());
         self.x = x;
         let rates = [rates[0], rates[1], rates[2], rates[3]];
         self.sensors.reset(q0, &[0.0; 4], &rates);

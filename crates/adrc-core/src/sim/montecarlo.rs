@@ -72,6 +72,32 @@ pub struct TrialMetrics {
     pub peak_wheel_slip: f64,
     /// Largest armature voltage magnitude (V); 0 for plants without wheels.
     pub peak_voltage: f64,
+    /// The trial failed a sanity bound ([`TrialMetrics::fails_sanity`]).
+    pub failed: bool,
+}
+
+/// Sanity bound on the heading: a trial whose `|theta - theta_ref|` ever exceeds 0.05 rad (2.9
+/// degrees, five times the 0.01 rad the wheeled loop is specified to hold) has lost the
+/// heading.
+pub const FAIL_THETA_ERROR: f64 = 0.05;
+/// Sanity bound on the final error per axis: 10 times the move's tolerance (2 mm, 2 mrad:
+/// the p95 RMSE the loop is specified to hold).
+pub const FAIL_FINAL_ERROR: f64 = 0.02;
+
+impl TrialMetrics {
+    /// `max |theta error| > FAIL_THETA_ERROR`, `|final error| > FAIL_FINAL_ERROR` on an
+    /// axis, or a metric not finite.
+    pub fn fails_sanity(&self) -> bool {
+        let finite = self
+            .rmse
+            .iter()
+            .chain(self.max_abs_error.iter())
+            .chain(self.final_error.iter())
+            .all(|x| x.is_finite());
+        !finite
+            || self.max_abs_error[2] > FAIL_THETA_ERROR
+            || self.final_error.iter().any(|e| e.abs() > FAIL_FINAL_ERROR)
+    }
 }
 
 /// Trials `first .. first + trials` on `threads` worker threads, as given by a caller (64-bit
@@ -177,6 +203,7 @@ pub fn run_trial<C: Control, P: Plant>(
         m.final_error[i] = q[i] - mv.goal[i];
         m.peak_abs_tau[i] = peak_tau[i];
     }
+    m.failed = m.fails_sanity();
     m
 }
 
@@ -282,8 +309,9 @@ pub fn monte_carlo_randomized<C: Control + Clone + Sync>(
         AnyPlant::Wheeled(p) => {
             let (robot, base, dt) = (*p.robot(), *p.config(), p.dt());
             monte_carlo(first, trials, seed, threads, reference, mv, |rng, _| {
-                let cfg = randomization.draw_wheeled(&base, rng);
+                let mut cfg = randomization.draw_wheeled(&base, rng);
                 let noise_seed = rng.next_u64();
+                randomization.draw_rolling(&mut cfg, rng);
                 let plant = Noisy::new(WheeledPlant::new(&robot, cfg, dt)?, noise, noise_seed)?;
                 Ok((controller.clone(), plant))
             })

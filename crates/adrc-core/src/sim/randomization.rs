@@ -24,6 +24,11 @@ pub struct Randomization {
     pub motor: f64,
     /// Measurement noise standard deviation per axis (m, m, rad).
     pub noise: Vector3<f64>,
+    /// Rolling resistance (wheels and rollers together) times `(1 + u)`, `u ~ U(-rolling,
+    /// rolling)`; the wheeled plant only.
+    pub rolling: f64,
+    /// Roller ripple amplitude times `(1 + u)`, `u ~ U(-ripple, ripple)`; the wheeled plant only.
+    pub ripple: f64,
 }
 
 impl Randomization {
@@ -64,7 +69,43 @@ impl Randomization {
             disturbance: disturbance.into(),
             motor,
             noise: noise.into(),
+            rolling: 0.0,
+            ripple: 0.0,
         })
+    }
+
+    /// Default half-width of the rolling resistance: 50 % (the measured means vary by more
+    /// than that with floor, load and wheel orientation; Sensors 25(16) 5026, 2025).
+    pub const DEFAULT_ROLLING: f64 = 0.5;
+    /// Default half-width of the ripple amplitude: 50 % (roller wear and manufacturing).
+    pub const DEFAULT_RIPPLE: f64 = 0.5;
+
+    /// With the rolling-resistance and ripple half-widths, each in [0, 1).
+    ///
+    /// # Errors
+    /// [`AdrcError`] naming `rolling` or `ripple`.
+    pub fn with_rolling(mut self, rolling: f64, ripple: f64) -> Result<Self> {
+        for (name, v) in [("rolling", rolling), ("ripple", ripple)] {
+            non_negative(name, v)?;
+            if v >= 1.0 {
+                return Err(AdrcError::OutOfRange {
+                    name,
+                    expected: "a relative half-width in [0, 1)".into(),
+                    value: v,
+                });
+            }
+        }
+        self.rolling = rolling;
+        self.ripple = ripple;
+        Ok(self)
+    }
+
+    /// Draws the rolling-resistance and ripple multipliers onto `cfg`, in that order (after
+    /// every other draw of the trial, so that the other draws do not depend on them).
+    pub fn draw_rolling(&self, cfg: &mut WheeledPlantConfig, rng: &mut Rng) {
+        let mut u = |w: f64| 1.0 + rng.uniform_range(-w, w);
+        cfg.multipliers.rolling_resistance *= u(self.rolling);
+        cfg.multipliers.ripple *= u(self.ripple);
     }
 
     /// Draws one trial's wheeled plant configuration from `base`: multipliers of mass, yaw
