@@ -48,6 +48,11 @@ UNITS = {
 }
 
 
+#: The sanity bounds of a failed trial (the core's ``FAIL_THETA_ERROR``, ``FAIL_FINAL_ERROR``;
+#: docs/heading-loss.md): max |theta error| in rad, |final error| per axis in m (rad for theta).
+FAILURE_BOUNDS = {"theta_error": 0.05, "final_error": 0.02}
+
+
 @dataclass(frozen=True)
 class Randomization:
     """What varies between trials (uniform draws).
@@ -109,10 +114,25 @@ class MonteCarloResult:
             out[key] = self.metrics[key]
         return out
 
+    @property
+    def failures(self) -> int:
+        """Trials that failed a sanity bound (counted in the core): ``max |theta error| >
+        FAILURE_BOUNDS["theta_error"]`` rad, or ``|final error| > FAILURE_BOUNDS["final_error"]``
+        (m, m, rad) on an axis, or a metric not finite. Counted, never hidden in a percentile."""
+        failed = self.metrics.get("failed")
+        return 0 if failed is None else int(np.count_nonzero(failed))
+
     def summary(self) -> dict[str, dict[str, float]]:
         """Statistics per column of :meth:`to_dict`: mean, std (ddof 1), min, p5, median, p95,
-        max."""
-        stats: dict[str, dict[str, float]] = {}
+        max; and ``failures``: the count and share of trials failing a sanity bound, with the
+        bounds (:attr:`failures`)."""
+        stats: dict[str, dict[str, float]] = {
+            "failures": {
+                "count": float(self.failures),
+                "fraction": self.failures / self.trials,
+                **{f"bound_{k}": v for k, v in FAILURE_BOUNDS.items()},
+            }
+        }
         for name, col in self.to_dict().items():
             if name == "trial":
                 continue

@@ -164,6 +164,11 @@ impl Default for Contact {
 /// At constant speed R settles at `g(v) sign(v)` (kinetic `F_c`, breakaway `b F_c` at rest);
 /// under a constant force below `b F_c` the element creeps `-(b F_c / sigma) ln(1 - F / (b
 /// F_c))` and stops. Passive: `R v - d/dt (R² / (2 sigma)) = |v| R² / g >= 0`.
+///
+/// The force transmitted is `R + sigma_1 dz/dt` with the bristle deflection `z = R / sigma`
+/// (LuGre's micro-damping): `sigma_1 = 2 sqrt(sigma m)` damps the pre-rolling oscillation of
+/// the share `m` of the mass it carries critically; its power `sigma_1 (v² - |v| v R / g)` is
+/// `>= 0` while `|R| <= g`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Resistance {
     /// Kinetic resistance F_c (N).
@@ -174,18 +179,34 @@ pub struct Resistance {
     pub excess: f64,
     /// `1 / v_s²`.
     pub inv_vs2: f64,
+    /// `sigma_1 / sigma` (s).
+    pub damping_time: f64,
 }
 
 impl Resistance {
     /// The law with kinetic resistance `kinetic` (N) and the contact's breakaway, Stribeck speed
-    /// and pre-rolling displacement.
-    pub fn new(kinetic: f64, c: &Contact) -> Self {
+    /// and pre-rolling displacement, damped critically for the mass `mass` (kg; 0: undamped).
+    pub fn new(kinetic: f64, c: &Contact, mass: f64) -> Self {
+        let sigma = kinetic / c.presliding;
+        let damping_time = if sigma > 0.0 {
+            2.0 * (sigma * mass).sqrt() / sigma
+        } else {
+            0.0
+        };
         Self {
             kinetic,
-            sigma: kinetic / c.presliding,
+            sigma,
             excess: c.breakaway - 1.0,
             inv_vs2: 1.0 / (c.stribeck_velocity * c.stribeck_velocity),
+            damping_time,
         }
+    }
+
+    /// `(dR/dt, transmitted force R + sigma_1 dz/dt)` at resistance `r` (N), speed `v` (m/s).
+    #[inline]
+    pub fn force(&self, r: f64, v: f64) -> (f64, f64) {
+        let rate = self.rate(r, v);
+        (rate, r + self.damping_time * rate)
     }
 
     /// `g(v)` (N).
@@ -309,7 +330,7 @@ mod tests {
     #[test]
     fn resistance_settles_at_the_stribeck_level_and_is_passive() {
         let c = Contact::default();
-        let law = Resistance::new(0.5, &c);
+        let law = Resistance::new(0.5, &c, 0.0);
         // Constant speed: R -> g(v), kinetic far above v_s, breakaway level near 0.
         // The approach is exponential in the distance travelled, on the scale x_0 g / F_c.
         for v in [0.2, -0.05, 2e-3] {

@@ -298,8 +298,19 @@ impl WheeledPlant {
             });
         }
         let load = m * c.gravity / 4.0;
-        let wheel_rolling = Resistance::new(c.rolling_resistance * k.rolling_resistance * load, c);
-        let roller_rolling = Resistance::new(c.roller_resistance * k.rolling_resistance * load, c);
+        // Mass carried by one wheel's rolling (its share of the body plus the wheel's own spin
+        // inertia at the rim) and by one roller set (the body share): the micro-damping.
+        let r2 = robot.wheel_radius() * robot.wheel_radius();
+        let wheel_rolling = Resistance::new(
+            c.rolling_resistance * k.rolling_resistance * load,
+            c,
+            m / 4.0 + iw / r2,
+        );
+        let roller_rolling = Resistance::new(
+            c.roller_resistance * k.rolling_resistance * load,
+            c,
+            m / 4.0,
+        );
         let truth = Truth {
             m,
             ip,
@@ -402,11 +413,12 @@ impl WheeledPlant {
             let ft = -t.traction * smooth_sign(st * t.inv_v_eps);
             let (tw, cur) = t.coefficients.wheel_torque(v[i], phid);
             let (cx, cy, tw) = if t.rolling {
-                let (rw, rn) = (x[14 + i], x[18 + i]);
-                dx[14 + i] = t.wheel_rolling.rate(rw, r * phid);
-                dx[18 + i] = t.roller_rolling.rate(rn, sl);
-                let (cx, cy) = g.force(i, ft, -t.c_r * sl - rn);
-                (cx, cy, tw - r * rw)
+                let (dw, fw) = t.wheel_rolling.force(x[14 + i], r * phid);
+                let (dn, fnr) = t.roller_rolling.force(x[18 + i], sl);
+                dx[14 + i] = dw;
+                dx[18 + i] = dn;
+                let (cx, cy) = g.force(i, ft, -t.c_r * sl - fnr);
+                (cx, cy, tw - r * fw)
             } else {
                 let (cx, cy) = g.force(i, ft, -t.c_r * sl);
                 (cx, cy, tw)
