@@ -18,13 +18,26 @@ from mecanum_adrc import (
     PaperPlant,
     Robot,
     Sensors,
-    WheeledPlant,
     simulate,
 )
+from mecanum_adrc import WheeledPlant as _WheeledPlant
 from mecanum_adrc.exceptions import InvalidTypeError
 
 DT = 1e-3
 ROBOT = Robot()
+
+
+def _legacy_contact(**kw) -> Contact:
+    """The first model's contact (no rolling resistance, no ripple), on which the numbers of
+    docs/plant.md sections 5-7 were derived."""
+    return Contact(rolling_resistance=0.0, roller_resistance=0.0, ripple=0.0, **kw)
+
+
+def WheeledPlant(*args, **kw):  # noqa: N802 (stands in for the class)
+    """The plant of the first model: ideal rollers, the full nominal friction compensated."""
+    kw.setdefault("contact", Contact.ideal_rollers())
+    kw.setdefault("compensation_fraction", 1.0)
+    return _WheeledPlant(*args, **kw)
 
 
 def quintic(n: int, t_move: float, goal: list[float]):
@@ -62,7 +75,7 @@ def test_no_slip_limit_matches_eq9_with_equivalent_m_and_mu():
     under the loop (rejection off, so that the tracking error shows the inertia) agrees with
     eq. 9 with the equivalent M and mu to 0.5 % of its difference from the nominal model."""
     motor = Motor(coulomb_friction=0.0)
-    contact = Contact(friction=10.0)
+    contact = _legacy_contact(friction=10.0)
     wheeled = WheeledPlant(motor=motor, contact=contact, sensors=Sensors.ideal(), substeps=20)
     m_eq, mu_eq = equivalent(motor, contact, 1)
     np.testing.assert_allclose(wheeled.equivalent_inertia, m_eq, rtol=1e-12)
@@ -104,7 +117,7 @@ def test_saturation_through_the_loop():
     at +-V_b, the speed levels off at the top speed, and the applied force is reported."""
     n = 2000
     pos = np.tile([5.0, 0.0, 0.0], (n, 1))
-    plant = WheeledPlant(sensors=Sensors.ideal(), contact=Contact(friction=10.0), substeps=20)
+    plant = WheeledPlant(sensors=Sensors.ideal(), contact=_legacy_contact(friction=10.0), substeps=20)
     res = simulate(Controller(), plant, pos, q0=[0.0, 0.0, 0.0])
     assert res.wheel_voltage is not None and res.wheel_current is not None
     assert res.wheel_voltage.shape == (n, 4)
@@ -125,7 +138,7 @@ def push(plant: WheeledPlant, accel: float, periods: int) -> np.ndarray:
 def test_slip_threshold():
     """Along x the traction of the 45-degree rollers allows a* = mu_c g / sqrt 2. Below it the
     contact creeps at v_eps atanh(a / a*); above it the slip speed grows without bound."""
-    contact = Contact()
+    contact = _legacy_contact()
     a_star = contact.friction * contact.gravity / math.sqrt(2)
     plant = WheeledPlant(sensors=Sensors.ideal())
     assert plant.slip_acceleration == pytest.approx(a_star, rel=1e-12)
@@ -196,7 +209,7 @@ def test_lumped_disturbance_and_time():
         (lambda: WheeledPlant(dt=0.0), "dt"),
         (lambda: WheeledPlant(battery_voltage=-12.0), "battery_voltage"),
         (lambda: WheeledPlant(substeps=0), "substeps"),
-        (lambda: WheeledPlant(contact=Contact(slip_velocity=1e-5)), "substeps"),
+        (lambda: WheeledPlant(contact=_legacy_contact(slip_velocity=1e-5)), "substeps"),
         (lambda: WheeledPlant(seed=-1), "seed"),
         (lambda: WheeledPlant(multipliers=Multipliers(efficiency=1.6)), "efficiency"),
         (lambda: Motor(resistance=-2.4), "resistance"),
@@ -252,6 +265,6 @@ def test_parameter_classes():
     plant = WheeledPlant(multipliers=Multipliers(resistance=1.1), seed=7)
     assert plant.true_motor.resistance == pytest.approx(1.1 * plant.motor.resistance)
     assert plant.seed == 7 and plant.substeps == 10 and plant.friction_compensation
-    assert plant.sensors == Sensors() and plant.contact == Contact()
+    assert plant.sensors == Sensors() and plant.contact == Contact.ideal_rollers()
     assert plant.multipliers == Multipliers(resistance=1.1)
     assert plant.robot == ROBOT

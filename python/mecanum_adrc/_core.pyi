@@ -516,6 +516,8 @@ def monte_carlo_trials(
     motor: float = 0.0,
     disturbance: _PerAxis | None = None,
     noise: _PerAxis | None = None,
+    rolling: float = 0.5,
+    ripple: float = 0.5,
 ) -> dict[str, _F]:
     """Trials ``first .. first + trials`` of a seeded randomized run, in parallel with the GIL
     released; per-trial metrics. Use ``mecanum_adrc.montecarlo.monte_carlo``."""
@@ -664,6 +666,22 @@ class Contact:
         damping 8 c_r = 2 N s/m).
     gravity : float
         g (m/s^2), default 9.80665.
+    rolling_resistance : float
+        c_w (N/N): kinetic rolling resistance of the wheel against its rim speed, default 0.009
+        (0 with ``roller_resistance = 0``: off).
+    roller_resistance : float
+        c_n (N/N): kinetic rolling resistance of the free rollers, default 0.04.
+    breakaway : float
+        b in [1, 10]: resistance at rest over the kinetic one, default 1.5.
+    stribeck_velocity : float
+        v_s (m/s) of the fall from breakaway to kinetic resistance, default 0.005.
+    presliding : float
+        x_0 (m): pre-rolling displacement of the LuGre state, default 5e-4.
+    rollers : int
+        Rollers per wheel n_r in [1, 64], default 9.
+    ripple : float
+        Relative ripple a in [0, 0.1) of the rolling radius r (1 + a cos(n_r phi)), default
+        0.005 (0: off).
     """
 
     def __new__(
@@ -673,7 +691,17 @@ class Contact:
         slip_velocity: float | None = None,
         roller_damping: float | None = None,
         gravity: float | None = None,
+        rolling_resistance: float | None = None,
+        roller_resistance: float | None = None,
+        breakaway: float | None = None,
+        stribeck_velocity: float | None = None,
+        presliding: float | None = None,
+        rollers: int | None = None,
+        ripple: float | None = None,
     ) -> Contact: ...
+    @staticmethod
+    def ideal_rollers() -> Contact:
+        """The first model's contact: no rolling resistance, no ripple."""
     @property
     def friction(self) -> float:
         """mu_c (dimensionless)."""
@@ -686,6 +714,27 @@ class Contact:
     @property
     def gravity(self) -> float:
         """g (m/s^2)."""
+    @property
+    def rolling_resistance(self) -> float:
+        """c_w (N/N)."""
+    @property
+    def roller_resistance(self) -> float:
+        """c_n (N/N)."""
+    @property
+    def breakaway(self) -> float:
+        """b."""
+    @property
+    def stribeck_velocity(self) -> float:
+        """v_s (m/s)."""
+    @property
+    def presliding(self) -> float:
+        """x_0 (m)."""
+    @property
+    def rollers(self) -> int:
+        """n_r."""
+    @property
+    def ripple(self) -> float:
+        """a."""
     def __eq__(self, value: object, /) -> bool: ...
     def __reduce__(self) -> tuple[object, tuple[()], None]: ...
 
@@ -770,6 +819,8 @@ class Multipliers:
         mu_c and c_r.
     resistance, torque_constant, back_emf_constant, motor_friction, efficiency : float
         R, Kt, Ke, (tau_c, b) and eta.
+    rolling_resistance, ripple : float
+        (c_w, c_n) and the ripple amplitude (the product must stay below 0.1).
     """
 
     def __new__(
@@ -786,6 +837,8 @@ class Multipliers:
         back_emf_constant: float = 1.0,
         motor_friction: float = 1.0,
         efficiency: float = 1.0,
+        rolling_resistance: float = 1.0,
+        ripple: float = 1.0,
     ) -> Multipliers: ...
     @property
     def mass(self) -> float: ...
@@ -809,6 +862,10 @@ class Multipliers:
     def motor_friction(self) -> float: ...
     @property
     def efficiency(self) -> float: ...
+    @property
+    def rolling_resistance(self) -> float: ...
+    @property
+    def ripple(self) -> float: ...
     def __eq__(self, value: object, /) -> bool: ...
     def __reduce__(self) -> tuple[object, tuple[()], None]: ...
 
@@ -820,7 +877,7 @@ class WheeledPlant:
 
     Each period the driver turns the world-frame force tau into wheel torques (minimum-norm
     allocation at the measured heading), then into voltages with the inverse motor model
-    V = R i + Ke G w_hat, i = (tau_w / (eta G) + friction(G w_hat)) / Kt, at the encoder speed
+    V = R i + Ke G w_hat, i = (tau_w / (eta G) + f_c friction(G w_hat)) / Kt, at the encoder speed
     estimate w_hat, clipped to +-battery_voltage; RK4 integrates ``substeps`` sub-steps.
 
     Parameters
@@ -841,7 +898,12 @@ class WheeledPlant:
     battery_voltage : float
         V_b (V), default 12.
     friction_compensation : bool
-        The driver adds the nominal motor friction to the current demand (default True).
+        The driver adds a fraction of the nominal motor friction to the current demand (default
+        True).
+    compensation_fraction : float
+        That fraction f_c in [0, 1], default 0.5: the lowest true/nominal motor-friction ratio
+        of the Monte-Carlo range, so that the driver never over-compensates
+        (docs/heading-loss.md).
     substeps : int
         RK4 sub-steps per period, default 10; rejected when too few for the stiffness of the
         contact and friction laws.
@@ -865,6 +927,7 @@ class WheeledPlant:
         multipliers: Multipliers | None = None,
         battery_voltage: float | None = 12.0,
         friction_compensation: bool = True,
+        compensation_fraction: float | None = 0.5,
         substeps: int | None = 10,
         seed: int | None = 0,
     ) -> WheeledPlant: ...

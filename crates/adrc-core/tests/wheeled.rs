@@ -900,11 +900,12 @@ fn advance_and_measure_do_not_allocate() {
 #[ignore]
 fn cost_of_advance() {
     let robot = Robot::paper();
-    for substeps in [10, 20] {
-        let cfg = WheeledPlantConfig {
-            substeps,
-            ..legacy()
-        };
+    for (name, substeps, base) in [
+        ("first model", 10, legacy()),
+        ("first model", 20, legacy()),
+        ("default (rolling, ripple)", 10, WheeledPlantConfig::default()),
+    ] {
+        let cfg = WheeledPlantConfig { substeps, ..base };
         let mut p = WheeledPlant::new(&robot, cfg, DT).unwrap();
         let mut c = Controller::new(robot, Gains::paper(), ControllerOptions::default()).unwrap();
         c.reset(&Vector3::zeros(), &Vector3::zeros());
@@ -922,7 +923,7 @@ fn cost_of_advance() {
         }
         let el = t0.elapsed();
         println!(
-            "{n} control periods, {substeps} RK4 sub-steps: {el:?}, {:.2} us per period",
+            "{name}: {n} control periods, {substeps} RK4 sub-steps: {el:?}, {:.2} us per period",
             el.as_secs_f64() * 1e6 / n as f64
         );
         assert!(p.pose().iter().all(|x| x.is_finite()));

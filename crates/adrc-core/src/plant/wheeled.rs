@@ -374,8 +374,9 @@ impl WheeledPlant {
         let mo = &t.motor;
         let g2 = mo.efficiency * mo.gear_ratio * mo.gear_ratio;
         let coulomb = g2 * mo.coulomb_friction / (mo.friction_smoothing * t.iw);
-        // Rolling resistance while rolling relaxes at sigma |v| / g <= |v| / x_0; bounded with
-        // |v| <= twice the rim's no-load speed at 14 V.
+        // Rolling resistance while rolling relaxes at sigma |v| / g <= |v| / x_0, a mode of its
+        // own (the state enters the body only through the slow pre-rolling spring); bounded
+        // with |v| <= twice the rim's no-load speed at 14 V.
         let rolling = if t.rolling {
             2.0 * r
                 * mo.no_load_wheel_rate(14.0).abs()
@@ -384,7 +385,7 @@ impl WheeledPlant {
         } else {
             0.0
         };
-        slip + coulomb + mo.emf_damping(1.0) / t.iw + rolling
+        (slip + coulomb + mo.emf_damping(1.0) / t.iw).max(rolling)
     }
 
     /// Derivative of the state under the armature voltages `v`, with the per-wheel current and
