@@ -6,7 +6,7 @@
 use std::hint::black_box;
 
 use adrc_core::{
-    Disturbance, Integrator, PaperPlant, PaperPlantConfig, Plant, Robot, WheeledPlant,
+    Contact, Disturbance, Integrator, PaperPlant, PaperPlantConfig, Plant, Robot, WheeledPlant,
     WheeledPlantConfig,
 };
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -42,6 +42,16 @@ fn bench(c: &mut Criterion) {
     }
     let mut w = WheeledPlant::new(&robot, WheeledPlantConfig::default(), common::DT).unwrap();
     c.bench_function("wheeled_rk4_10", |b| {
+        b.iter(|| black_box(w.advance(black_box(&Vector3::new(0.5, 0.5, 0.0)))))
+    });
+    // The first model's physics (no rolling resistance, no ripple, full compensation).
+    let first = WheeledPlantConfig {
+        contact: Contact::ideal_rollers(),
+        compensation_fraction: 1.0,
+        ..WheeledPlantConfig::default()
+    };
+    let mut w = WheeledPlant::new(&robot, first, common::DT).unwrap();
+    c.bench_function("wheeled_rk4_10_ideal_rollers", |b| {
         b.iter(|| black_box(w.advance(black_box(&Vector3::new(0.5, 0.5, 0.0)))))
     });
 }

@@ -903,7 +903,11 @@ fn cost_of_advance() {
     for (name, substeps, base) in [
         ("first model", 10, legacy()),
         ("first model", 20, legacy()),
-        ("default (rolling, ripple)", 10, WheeledPlantConfig::default()),
+        (
+            "default (rolling, ripple)",
+            10,
+            WheeledPlantConfig::default(),
+        ),
     ] {
         let cfg = WheeledPlantConfig { substeps, ..base };
         let mut p = WheeledPlant::new(&robot, cfg, DT).unwrap();

@@ -76,7 +76,7 @@ impl Contact {
     /// Default pre-rolling displacement: 0.5 mm, about a tenth of the contact-patch length of a
     /// loaded polyurethane roller.
     pub const DEFAULT_PRESLIDING: f64 = 5e-4;
-    /// Default rollers per wheel: 9 (the common count of 60 mm Mecanum wheels).
+    /// Default rollers per wheel: 9 (chosen: small Mecanum wheels of r = 30 mm carry about 8-12).
     pub const DEFAULT_ROLLERS: u32 = 9;
     /// Default ripple: 0.5 % of the radius (0.15 mm on r = 30 mm), the hub height change as the
     /// contact passes from one roller to the next.
