@@ -117,7 +117,9 @@ def test_saturation_through_the_loop():
     at +-V_b, the speed levels off at the top speed, and the applied force is reported."""
     n = 2000
     pos = np.tile([5.0, 0.0, 0.0], (n, 1))
-    plant = WheeledPlant(sensors=Sensors.ideal(), contact=_legacy_contact(friction=10.0), substeps=20)
+    plant = WheeledPlant(
+        sensors=Sensors.ideal(), contact=_legacy_contact(friction=10.0), substeps=20
+    )
     res = simulate(Controller(), plant, pos, q0=[0.0, 0.0, 0.0])
     assert res.wheel_voltage is not None and res.wheel_current is not None
     assert res.wheel_voltage.shape == (n, 4)

@@ -251,3 +251,44 @@ fn compensation_fraction_zero_is_compensation_off() {
     };
     assert!(bad.validate().is_err());
 }
+
+/// The driver with `f_c = 0.5` is, bit for bit, the emulation of `docs/heading-loss.md` section
+/// 6 (a nominal motor with half the friction, the true friction restored by a multiplier of 2):
+/// scaling by 0.5 and 2 is exact in binary floating point.
+#[test]
+fn half_compensation_is_the_emulation_of_the_analysis() {
+    let robot = Robot::paper();
+    let m = Motor::default();
+    let ours = WheeledPlantConfig {
+        contact: Contact::ideal_rollers(),
+        compensation_fraction: 0.5,
+        ..WheeledPlantConfig::default()
+    };
+    let emulated = WheeledPlantConfig {
+        motor: Motor {
+            coulomb_friction: 0.5 * m.coulomb_friction,
+            viscous_friction: 0.5 * m.viscous_friction,
+            ..m
+        },
+        multipliers: adrc_core::Multipliers {
+            motor_friction: 2.0,
+            ..Default::default()
+        },
+        compensation_fraction: 1.0,
+        ..ours
+    };
+    let mut a = WheeledPlant::new(&robot, ours, DT).unwrap();
+    let mut b = WheeledPlant::new(&robot, emulated, DT).unwrap();
+    assert_eq!(a.true_motor(), b.true_motor());
+    for k in 0..2000 {
+        let t = k as f64 * DT;
+        let tau = Vector3::new(
+            3.0 * (2.0 * t).sin(),
+            -2.0 * (3.0 * t).cos(),
+            0.3 * (5.0 * t).sin(),
+        );
+        assert_eq!(a.advance(&tau), b.advance(&tau), "period {k}");
+    }
+    assert_eq!(a.pose(), b.pose());
+    assert_eq!(a.wheel_rates(), b.wheel_rates());
+}
