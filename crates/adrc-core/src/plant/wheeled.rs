@@ -169,8 +169,9 @@ pub struct EquivalentModel {
     /// `diag(m + 4 I / r², m + 4 I / r², Ip + 4 d² I / r²)` with `I = wheel_inertia +
     /// lag_inertia` (kg, kg, kg m²).
     pub inertia: Vector3<f64>,
-    /// Body-frame viscous friction: rollers `(0, 8 c_r, 8 c_r d1²)`, plus the motors' viscous
-    /// friction `4 eta G² b / r² (1, 1, d²)` when the driver does not compensate it.
+    /// Body-frame viscous friction: rollers `(0, 8 c_r, 8 c_r d1²)`, plus the share the driver
+    /// leaves uncompensated of the motors' viscous friction, `(1 - f_c) 4 eta G² b / r² (1, 1,
+    /// d²)`. The rolling resistance (Coulomb-like) is not in it.
     pub friction: Vector3<f64>,
 }
 
