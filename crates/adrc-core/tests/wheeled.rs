@@ -857,10 +857,12 @@ fn multipliers_change_the_true_plant_only() {
 #[test]
 fn advance_and_measure_do_not_allocate() {
     let robot = Robot::paper();
-    for source in [
-        PoseSource::Tracker,
-        PoseSource::Odometry,
-        PoseSource::OdometryImu,
+    // The first model, and the defaults (rolling resistance, ripple, fractional compensation).
+    for (source, base) in [
+        (PoseSource::Tracker, legacy()),
+        (PoseSource::Odometry, legacy()),
+        (PoseSource::OdometryImu, legacy()),
+        (PoseSource::OdometryImu, WheeledPlantConfig::default()),
     ] {
         let cfg = WheeledPlantConfig {
             sensors: Sensors {
@@ -868,7 +870,7 @@ fn advance_and_measure_do_not_allocate() {
                 delay: 3,
                 ..Sensors::default()
             },
-            ..legacy()
+            ..base
         };
         let mut c = Controller::new(robot, Gains::paper(), ControllerOptions::default()).unwrap();
         let mut p = WheeledPlant::new(&robot, cfg, DT).unwrap();
