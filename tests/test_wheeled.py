@@ -270,3 +270,31 @@ def test_parameter_classes():
     assert plant.sensors == Sensors() and plant.contact == Contact.ideal_rollers()
     assert plant.multipliers == Multipliers(resistance=1.1)
     assert plant.robot == ROBOT
+
+
+@pytest.mark.parametrize(
+    ("make", "needle"),
+    [
+        (lambda: Contact(rollers=0), "rollers"),
+        (lambda: Contact(ripple=0.2), "ripple"),
+        (lambda: Contact(breakaway=0.5), "breakaway"),
+        (lambda: Contact(presliding=0.0), "presliding"),
+        (lambda: Contact(roller_resistance=-0.1), "roller_resistance"),
+        (lambda: _WheeledPlant(compensation_fraction=1.5), "compensation_fraction"),
+        (lambda: _WheeledPlant(multipliers=Multipliers(ripple=30.0)), "ripple"),
+    ],
+)
+def test_new_contact_parameters_are_checked(make, needle):
+    with pytest.raises(InvalidParameterError, match=needle):
+        make()
+
+
+def test_new_physics_defaults_and_round_trip():
+    p = _WheeledPlant()
+    assert p.compensation_fraction == 0.5 and p.contact == Contact()
+    c = Contact(rollers=12, ripple=0.01, breakaway=2.0)
+    assert pickle.loads(pickle.dumps(c)) == c and c.rollers == 12
+    ideal = Contact.ideal_rollers()
+    assert ideal.rolling_resistance == ideal.roller_resistance == ideal.ripple == 0.0
+    m = Multipliers(rolling_resistance=1.3, ripple=0.7)
+    assert pickle.loads(pickle.dumps(m)) == m
