@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from paths import PACKAGE_ROOT
 
 pytest.importorskip("mujoco")
 
@@ -163,9 +164,7 @@ def test_compare_cli_runs_on_mujoco(tmp_path):
     cmd = [sys.executable, "-m", "mecanum_adrc", "compare", "--plant", "mujoco", "--quiet"]
     cmd += ["--profiles", "cubic", "--duration", "1.0", "--settle", "0.3", "--sensors", "tracker"]
     cmd += ["--json", str(out)]
-    subprocess.run(
-        cmd, check=True, cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT / "python")}
-    )
+    subprocess.run(cmd, check=True, cwd=ROOT, env={**os.environ, "PYTHONPATH": PACKAGE_ROOT})
     data = json.loads(out.read_text())
     m = data["profiles"]["cubic"]["metrics"]
     for key in ("rmse", "max_abs_error", "peak_abs_tau"):

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from paths import PACKAGE_ROOT
 
 pytest.importorskip("matplotlib")
 
@@ -128,7 +129,7 @@ assert backend() == before, (before, backend())
 print("ok")
 """
     env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
-    env["PYTHONPATH"] = str(ROOT / "python")
+    env["PYTHONPATH"] = PACKAGE_ROOT
     proc = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=300
     )

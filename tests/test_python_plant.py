@@ -11,10 +11,10 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from paths import PACKAGE_ROOT
 
 import mecanum_adrc as ma
 from mecanum_adrc import Controller, PaperPlant, PlantProtocol, Robot, profiles, simulate
@@ -231,6 +231,5 @@ def test_the_package_imports_without_mujoco_and_the_plant_says_what_to_install()
         "else:\n"
         "    raise AssertionError('no ImportError')\n"
     )
-    root = Path(__file__).resolve().parents[1]
-    env = {**os.environ, "PYTHONPATH": str(root / "python")}
+    env = {**os.environ, "PYTHONPATH": PACKAGE_ROOT}
     subprocess.run([sys.executable, "-c", code], check=True, env=env)

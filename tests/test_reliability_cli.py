@@ -18,13 +18,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from paths import PACKAGE_ROOT
 
 from mecanum_adrc import _io
 
 ROOT = Path(__file__).resolve().parents[1]
 ENV = {
     **os.environ,
-    "PYTHONPATH": str(ROOT / "python"),
+    "PYTHONPATH": PACKAGE_ROOT,
     "MPLBACKEND": "Agg",
     "OPENBLAS_NUM_THREADS": "1",
 }
