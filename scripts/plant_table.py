@@ -12,8 +12,8 @@ Then, for the MuJoCo plant alone: the body twist against ``Kinematics.body_twist
 measured wheel rates after 0.3 s of a small push (1 N, 1 N, 0.05 N m), and the x acceleration
 and slip under a demand of f a* (a* = mu g / sqrt 2, tau = M_eq f a*, M_eq = m + 4 Iw / r^2).
 
-Also the CPU time of one control period (``advance``, and ``lumped_disturbance`` + ``advance`` for the
-MuJoCo plant). Run: ``PYTHONPATH=python python scripts/plant_table.py`` (needs ``mujoco``).
+Also the CPU time of one control period (``advance``, and ``lumped_disturbance`` +
+``advance`` for the MuJoCo plant). Run: ``PYTHONPATH=python python scripts/plant_table.py`` (needs ``mujoco``).
 """
 
 from __future__ import annotations
