@@ -13,7 +13,8 @@ measured wheel rates after 0.3 s of a small push (1 N, 1 N, 0.05 N m), and the x
 and slip under a demand of f a* (a* = mu g / sqrt 2, tau = M_eq f a*, M_eq = m + 4 Iw / r^2).
 
 Also the CPU time of one control period (``advance``, and ``lumped_disturbance`` +
-``advance`` for the MuJoCo plant). Run: ``PYTHONPATH=python python scripts/plant_table.py`` (needs ``mujoco``).
+``advance`` for the MuJoCo plant). Run: ``PYTHONPATH=python python scripts/plant_table.py``
+(needs ``mujoco``).
 """
 
 from __future__ import annotations
