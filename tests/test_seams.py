@@ -229,3 +229,52 @@ def test_reset_and_applied_force_have_the_bounds_of_step() -> None:
         c.set_applied_force([1e308] * 3)
     assert np.all(np.isfinite(c.step(Z, Z)))
     pickle.loads(pickle.dumps(c))
+
+
+@pytest.mark.parametrize(
+    ("call", "name"),
+    [
+        (lambda: __import__("mecanum_adrc").Motor(gear_ratio=1e308), "gear_ratio"),
+        (lambda: __import__("mecanum_adrc").Motor().no_load_wheel_rate(1e308), "voltage"),
+        (lambda: __import__("mecanum_adrc").Motor().wheel_torque(12.0, 1e308), "wheel_rate"),
+        (lambda: __import__("mecanum_adrc").WheeledPlant(battery_voltage=1e308), "battery_voltage"),
+        (lambda: __import__("mecanum_adrc").Sensors(tracker_noise=1e308), "tracker_noise"),
+        (lambda: __import__("mecanum_adrc").Kinematics().wheel_rates([1e308] * 3), "body_twist"),
+        (
+            lambda: __import__("mecanum_adrc").Kinematics().generalized_force([1e308] * 4),
+            "wheel_torques",
+        ),
+        (
+            lambda: simulate(
+                Controller(),
+                PaperPlant(),
+                np.full((3, 3), 1e308),
+                np.zeros((3, 3)),
+                np.zeros((3, 3)),
+            ),
+            "pos",
+        ),
+    ],
+)
+def test_extreme_finite_values_are_refused_not_turned_into_inf(call, name) -> None:
+    """Issue 11 item 11: one bound policy for physical inputs (parameters within
+    MAX_PARAMETER = 1e12, signals within MAX_SIGNAL = 1e9)."""
+    from mecanum_adrc import InvalidParameterError
+
+    with pytest.raises(InvalidParameterError, match=name):
+        call()
+
+
+def test_loose_types_of_t_and_masked_measurements_are_refused() -> None:
+    """Issue 11 item 12: a complex or numpy-bool timestamp, and a masked measurement (its
+    hidden entries are never read)."""
+    c = Controller()
+    for t in (np.complex128(1 + 5j), np.bool_(True)):
+        with pytest.raises(InvalidTypeError, match="t"):
+            c.step(Z, Z, t=t)
+    masked = np.ma.array([0.1, 999.0, 0.3], mask=[0, 1, 0])
+    with pytest.raises(InvalidTypeError, match="y"):
+        c.step(masked, Z)
+    with pytest.raises(InvalidTypeError, match="y"):
+        c.step_batch(np.ma.array(np.zeros((4, 3)), mask=False), np.zeros((4, 3)))
+    assert np.all(np.isfinite(c.step(Z, Z)))

@@ -55,23 +55,40 @@ pub fn finite(name: &'static str, value: f64) -> Result<f64> {
     }
 }
 
-/// `value` must be finite and > 0.
+/// `value` must be finite, > 0 and at most [`MAX_PARAMETER`].
 pub fn positive(name: &'static str, value: f64) -> Result<f64> {
     finite(name, value)?;
     if value > 0.0 {
-        Ok(value)
+        parameter(name, value)
     } else {
         Err(AdrcError::NonPositive { name, value })
     }
 }
 
-/// `value` must be finite and >= 0.
+/// `value` must be finite, >= 0 and at most [`MAX_PARAMETER`].
 pub fn non_negative(name: &'static str, value: f64) -> Result<f64> {
     finite(name, value)?;
     if value >= 0.0 {
-        Ok(value)
+        parameter(name, value)
     } else {
         Err(AdrcError::Negative { name, value })
+    }
+}
+
+/// The one magnitude bound of every physical parameter (mass, length, resistance, gain,
+/// noise, ...): products of a few of them stay far from overflow, so nothing computed from
+/// accepted parameters becomes infinite.
+pub const MAX_PARAMETER: f64 = 1e12;
+
+fn parameter(name: &'static str, value: f64) -> Result<f64> {
+    if value.abs() <= MAX_PARAMETER {
+        Ok(value)
+    } else {
+        Err(AdrcError::OutOfRange {
+            name,
+            expected: format!("<= {MAX_PARAMETER:e} in magnitude"),
+            value,
+        })
     }
 }
 
@@ -116,6 +133,14 @@ pub fn bounded<const N: usize>(
         within(name, x, -max, max, unit)?;
     }
     Ok((*v).into())
+}
+
+/// One signal (a voltage, a wheel rate, a heading): within [`MAX_SIGNAL`].
+///
+/// # Errors
+/// As [`within`].
+pub fn signal(name: &'static str, x: f64) -> Result<f64> {
+    within(name, x, -MAX_SIGNAL, MAX_SIGNAL, "")
 }
 
 /// A pose, velocity or acceleration (m, rad, s): within [`MAX_SIGNAL`] per axis.

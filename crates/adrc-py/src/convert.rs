@@ -93,7 +93,8 @@ fn raw_f64_vector<const N: usize>(obj: &Bound<'_, PyAny>) -> Option<[f64; N]> {
     // `N` values are copied out, so nothing can resize or free them meanwhile. Unaligned
     // data is read with `read_unaligned`.
     unsafe {
-        if numpy::npyffi::PyArray_Check(py, obj.as_ptr()) == 0 {
+        // Exact ndarrays only: subclasses (a masked array) take the general path.
+        if numpy::npyffi::PyArray_CheckExact(py, obj.as_ptr()) == 0 {
             return None;
         }
         let a = obj.as_ptr().cast::<PyArrayObject>();
@@ -143,6 +144,7 @@ pub fn vec_n_any<const N: usize>(obj: &Bound<'_, PyAny>, name: &'static str) -> 
     if let Some(v) = raw_f64_vector::<N>(obj).or_else(|| raw_float_sequence::<N>(obj)) {
         return Ok(v);
     }
+    refuse_masked(obj, name)?;
     let mut out = [0.0; N];
     if let Ok(arr) = obj.cast::<PyArray1<f64>>() {
         // Fast path: a float64 vector, read element by element (any stride) without taking a
@@ -234,6 +236,7 @@ pub fn rows3_any(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &'static str) -> 
     if obj.is_none() || obj.is_instance_of::<PyString>() || obj.is_instance_of::<PyBytes>() {
         return Err(type_error(name, expected, type_name(obj)));
     }
+    refuse_masked(obj, name)?;
     let np = py.import("numpy")?;
     let raw = np
         .call_method1("asarray", (obj,))
@@ -389,4 +392,17 @@ fn is_aligned(arr: &Bound<'_, PyArray1<f64>>) -> bool {
     // SAFETY: reading the data pointer of a live array object (the GIL is held).
     let data = unsafe { (*arr.as_array_ptr()).data };
     (data as usize) % std::mem::align_of::<f64>() == 0
+}
+
+/// A numpy masked array is refused: its hidden entries are never read, and a mask is not a
+/// dropout policy the caller chose (pass None for a lost measurement).
+fn refuse_masked(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<()> {
+    if obj.cast::<PyUntypedArray>().is_ok() && obj.hasattr("mask").unwrap_or(false) {
+        return Err(type_error(
+            name,
+            "an array without a mask (masked entries are never read; pass None for a lost measurement)",
+            "a masked array",
+        ));
+    }
+    Ok(())
 }

@@ -14,6 +14,7 @@ use crate::errors::core;
 use crate::pickle::reduce_kw;
 use crate::plant::plant_class;
 use crate::types::PyRobot;
+use adrc_core::error::signal;
 
 /// Physical constants of one DC gear motor (SI; "motor shaft" before the gearbox).
 #[pyclass(name = "Motor", module = "mecanum_adrc._core", frozen)]
@@ -145,20 +146,26 @@ impl PyMotor {
     }
 
     /// Steady no-load wheel rate (rad/s) at `voltage` (V).
-    fn no_load_wheel_rate(&self, voltage: Real<n::voltage>) -> f64 {
-        self.inner.no_load_wheel_rate(voltage.0)
+    fn no_load_wheel_rate(&self, voltage: Real<n::voltage>) -> PyResult<f64> {
+        Ok(self
+            .inner
+            .no_load_wheel_rate(core(signal("voltage", voltage.0))?))
     }
     /// Wheel torque at stall (N m) at `voltage` (V).
-    fn stall_wheel_torque(&self, voltage: Real<n::voltage>) -> f64 {
-        self.inner.stall_wheel_torque(voltage.0)
+    fn stall_wheel_torque(&self, voltage: Real<n::voltage>) -> PyResult<f64> {
+        Ok(self
+            .inner
+            .stall_wheel_torque(core(signal("voltage", voltage.0))?))
     }
     /// (wheel torque (N m), current (A)) at `voltage` (V) and wheel rate `wheel_rate` (rad/s).
     fn wheel_torque(
         &self,
         voltage: Real<n::voltage>,
         wheel_rate: Real<n::wheel_rate>,
-    ) -> (f64, f64) {
-        self.inner.wheel_torque(voltage.0, wheel_rate.0)
+    ) -> PyResult<(f64, f64)> {
+        let v = core(signal("voltage", voltage.0))?;
+        let w = core(signal("wheel_rate", wheel_rate.0))?;
+        Ok(self.inner.wheel_torque(v, w))
     }
 
     fn __eq__(&self, other: &Self) -> bool {

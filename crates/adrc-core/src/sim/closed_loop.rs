@@ -5,7 +5,7 @@ use nalgebra::Vector3;
 
 use super::matching_periods;
 use crate::control::Control;
-use crate::error::{finite, within, AdrcError, Result, MAX_SIGNAL};
+use crate::error::{within, AdrcError, Result, MAX_SIGNAL};
 use crate::plant::Plant;
 
 /// A reference trajectory as three row-major `N x 3` arrays (position, velocity, acceleration).
@@ -40,7 +40,7 @@ impl<'a> Reference<'a> {
         }
         for (name, a) in [("pos", pos), ("vel", vel), ("acc", acc)] {
             for &x in a {
-                finite(name, x)?;
+                within(name, x, -MAX_SIGNAL, MAX_SIGNAL, "(m, rad, s)")?;
             }
         }
         Ok(Self { pos, vel, acc })
