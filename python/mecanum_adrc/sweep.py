@@ -354,8 +354,8 @@ def read_results(path: str | os.PathLike[str]) -> tuple[Any, dict[str, Any]]:
 # -------------------------------------------------------------------------------------------
 
 
-def _dask_client(client: Any, scheduler: str | None, workers: int | None) -> tuple[Any, Any]:
-    """(client, cluster to close or None)."""
+def _dask_client(client: Any, scheduler: str | None, workers: int | None) -> tuple[Any, tuple]:
+    """(client, the objects this call created and must close, client first)."""
     try:
         import distributed
     except ImportError:
@@ -363,13 +363,12 @@ def _dask_client(client: Any, scheduler: str | None, workers: int | None) -> tup
             "backend: 'dask' needs dask.distributed (pip install 'mecanum-adrc[dask]')"
         ) from None
     if client is not None:
-        return _validate.instance(
-            client, "client", distributed.Client, "a distributed.Client"
-        ), None
+        return _validate.instance(client, "client", distributed.Client, "a distributed.Client"), ()
     if scheduler is not None:
         _validate.instance(scheduler, "scheduler", str, "an address (tcp://host:port)")
         try:
-            return distributed.Client(scheduler, timeout=5), None
+            new = distributed.Client(scheduler, timeout=3)
+            return new, (new,)
         except (OSError, TimeoutError, ValueError) as exc:
             msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
             raise InvalidParameterError(
@@ -379,7 +378,43 @@ def _dask_client(client: Any, scheduler: str | None, workers: int | None) -> tup
     cluster = distributed.LocalCluster(
         n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None
     )
-    return distributed.Client(cluster), cluster
+    new = distributed.Client(cluster)
+    return new, (new, cluster)
+
+
+def _run_local(
+    tasks: dict[int, dict[str, Any]], finished: Callable[[int, Any], None], threads: int
+) -> None:
+    """Run the chunks on a pool of ``threads`` threads (each chunk one Rust thread)."""
+    pool = concurrent.futures.ThreadPoolExecutor(max_workers=threads)
+    try:
+        futs = {pool.submit(run_chunk, task): cid for cid, task in tasks.items()}
+        for f in concurrent.futures.as_completed(futs):
+            finished(futs[f], f.result())
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _run_dask(
+    client: Any,
+    tasks: dict[int, dict[str, Any]],
+    finished: Callable[[int, Any], None],
+    retries: int,
+    key: str,
+) -> None:
+    """Run the chunks as Dask tasks (``retries`` each), handling each result as it arrives."""
+    import distributed
+
+    futs = {
+        client.submit(run_chunk, task, key=f"sweep-{key}-{cid}", retries=retries, pure=False): cid
+        for cid, task in tasks.items()
+    }
+    try:
+        for f in distributed.as_completed(futs):
+            finished(futs[f], f.result())
+    except BaseException:
+        client.cancel(list(futs))
+        raise
 
 
 def sweep(
@@ -448,60 +483,35 @@ def sweep(
     chunks = _chunks(design)
     points = design.points()
     pa = _pyarrow() if out is not None else None
-    parts = _Parts(Path(out), design, len(chunks)) if out is not None else None
-    results: dict[int, dict] = {}
-    todo = []
-    for cid, (p, first, n) in enumerate(chunks):
-        if parts is not None and parts.done(cid):
-            continue
-        todo.append(cid)
-    skipped = len(chunks) - len(todo)
-    done = skipped
+    # connect first: a bad scheduler fails before anything is written or run
+    dclient, owned = _dask_client(client, scheduler, workers) if backend == "dask" else (None, ())
+    try:
+        parts = _Parts(Path(out), design, len(chunks)) if out is not None else None
+        results: dict[int, dict[str, Any]] = {}
+        todo = [cid for cid in range(len(chunks)) if parts is None or not parts.done(cid)]
+        skipped = len(chunks) - len(todo)
+        done = skipped
 
-    def finished(cid: int, cols: dict[str, np.ndarray]) -> None:
-        nonlocal done
-        p, first, _ = chunks[cid]
-        rows = _rows(design, points[p], p, first, cols)
-        if parts is not None:
-            _atomic_write(pa, _table(pa, design, rows), parts.path(cid))
+        def finished(cid: int, cols: dict[str, np.ndarray]) -> None:
+            nonlocal done
+            p, first, _ = chunks[cid]
+            rows = _rows(design, points[p], p, first, cols)
+            if parts is not None:
+                _atomic_write(pa, _table(pa, design, rows), parts.path(cid))
+            else:
+                results[cid] = rows
+            done += 1
+            if progress is not None:
+                progress(done, len(chunks))
+
+        tasks = {cid: _task(design, points[chunks[cid][0]], *chunks[cid][1:]) for cid in todo}
+        if dclient is None:
+            _run_local(tasks, finished, workers or os.cpu_count() or 1)
         else:
-            results[cid] = rows
-        done += 1
-        if progress is not None:
-            progress(done, len(chunks))
-
-    tasks = {cid: _task(design, points[chunks[cid][0]], *chunks[cid][1:]) for cid in todo}
-    if backend == "local":
-        n_threads = workers or os.cpu_count() or 1
-        pool = concurrent.futures.ThreadPoolExecutor(max_workers=n_threads)
-        try:
-            futs = {pool.submit(run_chunk, tasks[cid]): cid for cid in todo}
-            for f in concurrent.futures.as_completed(futs):
-                finished(futs[f], f.result())
-        finally:
-            pool.shutdown(wait=True, cancel_futures=True)
-    else:
-        dclient, cluster = _dask_client(client, scheduler, workers)
-        try:
-            import distributed
-
-            key = design.fingerprint()[:12]
-            futs = {
-                dclient.submit(
-                    run_chunk, tasks[cid], key=f"sweep-{key}-{cid}", retries=retries, pure=False
-                ): cid
-                for cid in todo
-            }
-            try:
-                for f in distributed.as_completed(futs):
-                    finished(futs[f], f.result())
-            except BaseException:
-                dclient.cancel(list(futs))
-                raise
-        finally:
-            if cluster is not None:
-                dclient.close()
-                cluster.close()
+            _run_dask(dclient, tasks, finished, retries, design.fingerprint()[:12])
+    finally:
+        for obj in owned:
+            obj.close()
     if parts is not None:
         tables = [pa.parquet.read_table(parts.path(cid)) for cid in range(len(chunks))]
         table = pa.concat_tables(tables)
