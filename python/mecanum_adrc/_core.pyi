@@ -263,7 +263,7 @@ class Controller:
         gains: Gains | None = None,
         dt: float | None = 0.001,
         *,
-        observer: str | None = 'implicit',
+        observer: str | None = "implicit",
         rejection: bool | None = True,
         strict: bool | None = False,
         dt_min: float | None = None,
@@ -322,7 +322,11 @@ class Controller:
         """One :meth:`step` per row of (N, 3) arrays (measurements and reference, e.g. a logged
         run), in Rust with the GIL released; returns tau, shape (N, 3) (N, N, N m)."""
     def reset(
-        self, y0: _Vec | None = (0.0, 0.0, 0.0), v0: _Vec | None = None, *, full: bool | None = False
+        self,
+        y0: _Vec | None = (0.0, 0.0, 0.0),
+        v0: _Vec | None = None,
+        *,
+        full: bool | None = False,
     ) -> None:
         """Bumpless reset: the position estimate jumps to y0 (m, m, rad; default 0), the velocity
         estimate to v0 if given (m/s, m/s, rad/s), while the disturbance estimate, the filter

@@ -35,6 +35,7 @@ from .labels import AXES, LABELS
 from .metrics import SUMMARY_UNITS
 from .montecarlo import Randomization, run_monte_carlo
 from .plotting import plot_comparison, plot_monte_carlo
+from .sweep import load_design, sweep
 
 __all__ = ["main", "format_tables"]
 
@@ -125,6 +126,8 @@ def _parser() -> argparse.ArgumentParser:
     m.add_argument("--out", type=Path, help="directory for montecarlo.png")
     m.add_argument("--json", type=Path, help="write the statistics to this JSON file")
     m.add_argument("--quiet", action="store_true", help="no tables and no progress bar")
+
+    _sweep_parser(sub)
 
     g = sub.add_parser("config", help="show or write the embedded default configuration")
     g.add_argument(
@@ -339,6 +342,53 @@ def _montecarlo(args: argparse.Namespace) -> int:
     return _finish(args, t0, "figure", lambda out: [plot_monte_carlo(results, out)])
 
 
+def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    """The ``sweep`` subcommand's arguments (docs/scale.md)."""
+    s = sub.add_parser(
+        "sweep",
+        help="a parameter sweep (grid or random design) of Monte-Carlo trials, to Parquet",
+        description="Run the design of a TOML file (docs/scale.md): every design point's "
+        "Monte-Carlo trials, on local threads or a Dask cluster, one Parquet row per trial; "
+        "resumable (the chunks already written are skipped). Prints the per-point summary.",
+    )
+    s.add_argument("design", type=Path, help="TOML design file")
+    s.add_argument("--out", type=Path, help="Parquet file of the rows (resumable)")
+    s.add_argument("--json", type=Path, help="write the per-point summary to this JSON file")
+    s.add_argument("--scheduler", metavar="ADDRESS", help="address of a running Dask scheduler")
+    s.add_argument(
+        "--workers",
+        type=int,
+        help="with --dask or --scheduler unset: a LocalCluster of N worker processes (Dask); "
+        "else local threads",
+    )
+    s.add_argument("--dask", action="store_true", help="use Dask (a LocalCluster of --workers)")
+    s.add_argument("--quiet", action="store_true", help="no table and no progress bar")
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    t0 = time.perf_counter()
+    design = load_design(args.design)
+    dask = args.dask or args.scheduler is not None
+    result = sweep(
+        design,
+        out=args.out,
+        backend="dask" if dask else "local",
+        workers=args.workers,
+        scheduler=args.scheduler,
+        progress=None if not args.quiet else False,
+    )
+    if args.json is not None:
+        _write(args.json, result.summary_json())
+    if not args.quiet:
+        n = len(result.columns["point"])
+        print(f"mecanum-adrc {__version__}: {n} trials, {len(design.points())} design points")
+        print(result.format_summary())
+        if args.out is not None:
+            print(f"rows: {args.out}")
+        print(f"({time.perf_counter() - t0:.2f} s)")
+    return 0
+
+
 def _config(args: argparse.Namespace) -> int:
     text = dump_config()
     if args.dump in (None, "-"):
@@ -356,6 +406,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _compare(args)
         if args.command == "montecarlo":
             return _montecarlo(args)
+        if args.command == "sweep":
+            return _sweep(args)
         return _config(args)
     except (MecanumAdrcError, ValueError, TypeError, OSError) as exc:
         print(f"mecanum-adrc: error: {exc}", file=sys.stderr)
