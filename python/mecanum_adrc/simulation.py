@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, fields
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _core, _validate
+from . import _core, _validate, logs
 
 __all__ = ["SimulationResult", "simulate"]
 
@@ -71,6 +73,18 @@ class SimulationResult:
         plant does not have (None) are left out."""
         items = ((f.name, getattr(self, f.name)) for f in fields(self))
         return {name: value for name, value in items if value is not None}
+
+    def to_parquet(self, path: str | os.PathLike[str]) -> Path:
+        """Write the run log as Parquet (needs pyarrow; :func:`mecanum_adrc.logs.write`)."""
+        return logs.write(self, path, format="parquet")
+
+    def to_csv(self, path: str | os.PathLike[str]) -> Path:
+        """Write the run log as CSV, floats exact (:func:`mecanum_adrc.logs.write`)."""
+        return logs.write(self, path, format="csv")
+
+    def to_mcap(self, path: str | os.PathLike[str]) -> Path:
+        """Write the run log as MCAP for Foxglove (needs mcap; :func:`mecanum_adrc.logs.write`)."""
+        return logs.write(self, path, format="mcap")
 
 
 def simulate(
