@@ -108,8 +108,8 @@ def write(result: Any, path: str | os.PathLike[str], *, format: str | None = Non
 
 def _write_parquet(cols: dict[str, np.ndarray], path: Path) -> None:
     try:
-        import pyarrow
-        import pyarrow.parquet
+        import pyarrow  # type: ignore[import-untyped]
+        import pyarrow.parquet  # type: ignore[import-untyped]
     except ImportError:  # pragma: no cover - depends on the environment
         raise InvalidParameterError(
             "path: Parquet logs need pyarrow (pip install 'mecanum-adrc[logs]')"
@@ -175,7 +175,7 @@ def _write_mcap(signals: dict[str, np.ndarray], path: Path) -> None:
                 continue
             keys = ("value",) if arr.ndim == 1 else _suffixes(arr.shape[1])
             number = "integer" if arr.dtype.kind in "iu" else "number"
-            props = {"time": {"type": "number", "description": "s"}}
+            props: dict[str, Any] = {"time": {"type": "number", "description": "s"}}
             props |= {k: {"type": [number, "null"]} for k in keys}
             schema = {"title": name, "type": "object", "properties": props}
             sid = w.register_schema(

@@ -166,8 +166,8 @@ def _rows(
 
 def _pyarrow() -> Any:
     try:
-        import pyarrow
-        import pyarrow.parquet
+        import pyarrow  # type: ignore[import-untyped]
+        import pyarrow.parquet  # type: ignore[import-untyped]
     except ImportError:  # pragma: no cover - depends on the environment
         raise InvalidParameterError(
             "out: writing Parquet needs pyarrow (pip install 'mecanum-adrc[dask]')"
@@ -513,6 +513,7 @@ def sweep(
         for obj in owned:
             obj.close()
     if parts is not None:
+        assert pa is not None
         tables = [pa.parquet.read_table(parts.path(cid)) for cid in range(len(chunks))]
         table = pa.concat_tables(tables)
         table = table.replace_schema_metadata(_metadata(design))
