@@ -224,7 +224,8 @@ class Design:
         """The design points: one dict (field to value) per point, in run order."""
         if self.grid is not None:
             names = list(self.grid)
-            combos = itertools.product(*(self.grid[n] for n in names))
+            values = [[_check_value(n, v) for v in self.grid[n]] for n in names]
+            combos = itertools.product(*values)
             return [dict(zip(names, c, strict=True)) for c in combos]
         if self.random is not None:
             rng = np.random.default_rng(self.seed)

@@ -29,6 +29,7 @@ import math
 import os
 import shutil
 import sys
+import uuid
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -508,7 +509,9 @@ def sweep(
         if dclient is None:
             _run_local(tasks, finished, workers or os.cpu_count() or 1)
         else:
-            _run_dask(dclient, tasks, finished, retries, design.fingerprint()[:12])
+            # a key of this call's own: never the stored result of an earlier call's task
+            key = f"{design.fingerprint()[:12]}-{uuid.uuid4().hex[:8]}"
+            _run_dask(dclient, tasks, finished, retries, key)
     finally:
         for obj in owned:
             obj.close()
