@@ -238,6 +238,16 @@ def test_toml_design_and_cli(tmp_path):
     sweep(d, out=tmp_path / "api.parquet", progress=False)
     _same_file(out, tmp_path / "api.parquet")
     assert (tmp_path / "s.json").exists()
+    # --workers 2: a LocalCluster of two worker processes, the same file
+    cluster_out = tmp_path / "cluster.parquet"
+    run = subprocess.run(
+        [*cmd[:-1], str(cluster_out), "--workers", "2", "--quiet"],
+        capture_output=True,
+        text=True,
+        env=env,
+    )
+    assert run.returncode == 0, run.stderr
+    _same_file(cluster_out, tmp_path / "api.parquet")
     bad = tmp_path / "bad.toml"
     bad.write_text(DESIGN_TOML.replace("gains.zeta", "gains.zetta"))
     run = subprocess.run(cmd[:-3] + [str(bad)], capture_output=True, text=True, env=env)

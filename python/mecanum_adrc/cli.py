@@ -29,7 +29,7 @@ from .config import (
     dump_config,
     load_config,
 )
-from .exceptions import MecanumAdrcError
+from .exceptions import InvalidParameterError, MecanumAdrcError
 from .experiments import PAPER_TABLES, ComparisonResult, run_comparison
 from .labels import AXES, LABELS
 from .metrics import SUMMARY_UNITS
@@ -358,22 +358,26 @@ def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     s.add_argument(
         "--workers",
         type=int,
-        help="with --dask or --scheduler unset: a LocalCluster of N worker processes (Dask); "
-        "else local threads",
+        metavar="N",
+        help="run on a Dask LocalCluster of N single-threaded worker processes",
     )
-    s.add_argument("--dask", action="store_true", help="use Dask (a LocalCluster of --workers)")
+    s.add_argument("--threads", type=int, metavar="N", help="local threads (default: one per core)")
     s.add_argument("--quiet", action="store_true", help="no table and no progress bar")
 
 
 def _sweep(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     design = load_design(args.design)
-    dask = args.dask or args.scheduler is not None
+    if args.scheduler is not None and args.workers is not None:
+        raise InvalidParameterError("--workers: a local cluster, not with --scheduler")
+    dask = args.workers is not None or args.scheduler is not None
+    if dask and args.threads is not None:
+        raise InvalidParameterError("--threads: local threads, not with --workers/--scheduler")
     result = sweep(
         design,
         out=args.out,
         backend="dask" if dask else "local",
-        workers=args.workers,
+        workers=args.workers if dask else args.threads,
         scheduler=args.scheduler,
         progress=None if not args.quiet else False,
     )
