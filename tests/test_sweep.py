@@ -4,14 +4,14 @@ run resumes, and a bad design is refused in one line before any trial runs."""
 from __future__ import annotations
 
 import dataclasses
+import json
 import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
 from mecanum_adrc import InvalidParameterError, MecanumAdrcError
+from mecanum_adrc.cli import main
 from mecanum_adrc.config import default_config
 from mecanum_adrc.sweep import Design, design_from_dict, load_design, read_results, sweep
 
@@ -95,8 +95,6 @@ def test_summary_per_point(tmp_path):
         assert e["metrics"]["rmse_x"]["p50"] == pytest.approx(np.median(v))
     failed = np.abs(res.columns["final_error_x"]) > 0.005
     assert np.all(res.columns["failed"][failed])
-    import json
-
     assert json.loads(res.summary_json())["points"][0]["params"] == d.points()[0]
 
 
@@ -222,37 +220,29 @@ noise = [0.0, 0.0, 0.0]
 """
 
 
-def test_toml_design_and_cli(tmp_path):
+def test_toml_design_and_cli(tmp_path, capsys, client):
     path = tmp_path / "design.toml"
     path.write_text(DESIGN_TOML)
     d = load_design(path)
     assert d.profile == "quintic" and len(d.points()) == 4
     assert d.config.experiment.plant == "paper"
-    out = tmp_path / "cli.parquet"
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
-    cmd = [sys.executable, "-m", "mecanum_adrc", "sweep", str(path), "--out", str(out)]
-    run = subprocess.run(
-        [*cmd, "--json", str(tmp_path / "s.json")], capture_output=True, text=True, env=env
-    )
-    assert run.returncode == 0, run.stderr
     sweep(d, out=tmp_path / "api.parquet", progress=False)
+    out, js = tmp_path / "cli.parquet", tmp_path / "s.json"
+    assert main(["sweep", str(path), "--out", str(out), "--json", str(js)]) == 0
     _same_file(out, tmp_path / "api.parquet")
-    assert (tmp_path / "s.json").exists()
-    # --workers 2: a LocalCluster of two worker processes, the same file
+    assert json.loads(js.read_text())["design"] == d.to_dict()
+    # --scheduler: the running LocalCluster of two worker processes, the same file
     cluster_out = tmp_path / "cluster.parquet"
-    run = subprocess.run(
-        [*cmd[:-1], str(cluster_out), "--workers", "2", "--quiet"],
-        capture_output=True,
-        text=True,
-        env=env,
-    )
-    assert run.returncode == 0, run.stderr
+    address = client.scheduler.address
+    assert main(["sweep", str(path), "--out", str(cluster_out), "--scheduler", address]) == 0
     _same_file(cluster_out, tmp_path / "api.parquet")
     bad = tmp_path / "bad.toml"
     bad.write_text(DESIGN_TOML.replace("gains.zeta", "gains.zetta"))
-    run = subprocess.run(cmd[:-3] + [str(bad)], capture_output=True, text=True, env=env)
-    assert run.returncode == 2
-    assert "gains.zetta" in run.stderr and run.stderr.count("\n") == 1
+    capsys.readouterr()
+    assert main(["sweep", str(bad), "--out", str(tmp_path / "bad.parquet")]) == 2
+    err = capsys.readouterr().err
+    assert "gains.zetta" in err and err.count("\n") == 1
+    assert not (tmp_path / "bad.parquet.parts").exists()
 
 
 def test_design_from_dict_refuses_unknown_sections():
