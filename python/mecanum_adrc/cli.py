@@ -31,12 +31,13 @@ from .config import (
     dump_config,
     load_config,
 )
-from .exceptions import MecanumAdrcError
+from .exceptions import InvalidParameterError, MecanumAdrcError
 from .experiments import PAPER_TABLES, ComparisonResult, run_comparison
 from .labels import AXES, LABELS
 from .metrics import SUMMARY_UNITS
 from .montecarlo import Randomization, run_monte_carlo
 from .plotting import FORMATS, plot_comparison, plot_monte_carlo, require_matplotlib
+from .sweep import load_design, sweep
 
 __all__ = ["main", "format_tables"]
 
@@ -153,6 +154,8 @@ def _parser() -> argparse.ArgumentParser:
         help="show progress even when standard error is not a terminal (then as plain lines)",
     )
     m.add_argument("--quiet", action="store_true", help="no tables and no progress bar")
+
+    _sweep_parser(sub)
 
     g = sub.add_parser("config", help="show or write the embedded default configuration")
     g.add_argument(
@@ -415,6 +418,57 @@ def _montecarlo(args: argparse.Namespace) -> int:
     return _finish(args, t0, "figure", plot)
 
 
+def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    """The ``sweep`` subcommand's arguments (docs/scale.md)."""
+    s = sub.add_parser(
+        "sweep",
+        help="a parameter sweep (grid or random design) of Monte-Carlo trials, to Parquet",
+        description="Run the design of a TOML file (docs/scale.md): every design point's "
+        "Monte-Carlo trials, on local threads or a Dask cluster, one Parquet row per trial; "
+        "resumable (the chunks already written are skipped). Prints the per-point summary.",
+    )
+    s.add_argument("design", type=Path, help="TOML design file")
+    s.add_argument("--out", type=Path, help="Parquet file of the rows (resumable)")
+    s.add_argument("--json", type=Path, help="write the per-point summary to this JSON file")
+    s.add_argument("--scheduler", metavar="ADDRESS", help="address of a running Dask scheduler")
+    s.add_argument(
+        "--workers",
+        type=int,
+        metavar="N",
+        help="run on a Dask LocalCluster of N single-threaded worker processes",
+    )
+    s.add_argument("--threads", type=int, metavar="N", help="local threads (default: one per core)")
+    s.add_argument("--quiet", action="store_true", help="no table and no progress bar")
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    t0 = time.perf_counter()
+    design = load_design(args.design)
+    if args.scheduler is not None and args.workers is not None:
+        raise InvalidParameterError("--workers: a local cluster, not with --scheduler")
+    dask = args.workers is not None or args.scheduler is not None
+    if dask and args.threads is not None:
+        raise InvalidParameterError("--threads: local threads, not with --workers/--scheduler")
+    result = sweep(
+        design,
+        out=args.out,
+        backend="dask" if dask else "local",
+        workers=args.workers if dask else args.threads,
+        scheduler=args.scheduler,
+        progress=None if not args.quiet else False,
+    )
+    if args.json is not None:
+        _write(args.json, result.summary_json())
+    if not args.quiet:
+        n = len(result.columns["point"])
+        print(f"mecanum-adrc {__version__}: {n} trials, {len(design.points())} design points")
+        print(result.format_summary())
+        if args.out is not None:
+            print(f"rows: {args.out}")
+        print(f"({time.perf_counter() - t0:.2f} s)")
+    return 0
+
+
 def _config(args: argparse.Namespace) -> int:
     text = dump_config()
     if args.dump in (None, "-"):
@@ -448,6 +502,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _compare(args)
         if args.command == "montecarlo":
             return _montecarlo(args)
+        if args.command == "sweep":
+            return _sweep(args)
         return _config(args)
     except KeyboardInterrupt:
         return _interrupted()

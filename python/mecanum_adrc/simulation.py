@@ -10,13 +10,15 @@ operations and returns the same :class:`SimulationResult` (NaN where the plant l
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, fields
+from pathlib import Path
 from typing import Any, Protocol, cast, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _core, _validate
+from . import _core, _validate, logs
 from .exceptions import InvalidParameterError
 from .profiles import Profile, ProfileSample, grid
 
@@ -83,6 +85,18 @@ class SimulationResult:
         plant does not have (None) are left out."""
         items = ((f.name, getattr(self, f.name)) for f in fields(self))
         return {name: value for name, value in items if value is not None}
+
+    def to_parquet(self, path: str | os.PathLike[str]) -> Path:
+        """Write the run log as Parquet (needs pyarrow; :func:`mecanum_adrc.logs.write`)."""
+        return logs.write(self, path, format="parquet")
+
+    def to_csv(self, path: str | os.PathLike[str]) -> Path:
+        """Write the run log as CSV, floats exact (:func:`mecanum_adrc.logs.write`)."""
+        return logs.write(self, path, format="csv")
+
+    def to_mcap(self, path: str | os.PathLike[str]) -> Path:
+        """Write the run log as MCAP for Foxglove (needs mcap; :func:`mecanum_adrc.logs.write`)."""
+        return logs.write(self, path, format="mcap")
 
 
 @runtime_checkable
