@@ -37,6 +37,7 @@ nav:
       - Metrics: metrics.md
       - Reliability: reliability.md
       - ROS 2 conventions: ros2.md
+      - Sweeps at scale: scale.md
   - Examples: api/examples.md
   - API reference:
       - mecanum_adrc: api/package.md

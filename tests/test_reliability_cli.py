@@ -231,30 +231,29 @@ def _refuse(name: str):
 
 def test_montecarlo_json_is_strict_with_non_finite_metrics(tmp_path: Path, fast: Path):
     js = tmp_path / "mc.json"
-    proc = run(
-        "montecarlo",
-        "--quiet",
-        "--config",
-        str(fast),
-        "--plant",
-        "paper",
-        "--noise",
-        "1e308",
-        "1e308",
-        "1e308",
-        "--trials",
-        "3",
-        "--json",
-        str(js),
-    )
+    # The reproducer (noise 1e308) is now refused before any work (the core's bound
+    # of physical parameters, 1e12): one line naming the parameter, exit 2, no file.
+    args = ["montecarlo", "--quiet", "--config", str(fast), "--plant", "paper"]
+    refused = run(*args, "--noise", "1e308", "1e308", "1e308", "--trials", "3", "--json", str(js))
+    assert refused.returncode == 2 and "noise" in refused.stderr
+    assert len(refused.stderr.strip().splitlines()) == 1 and not js.exists()
+    # The largest accepted noise: every measurement is beyond the signal bound (a sensor fault,
+    # held), whatever that does to the metrics the JSON stays strict.
+    big = "1e12"
+    proc = run(*args, "--noise", big, big, big, "--trials", "3", "--json", str(js))
     assert proc.returncode == 0, proc.stderr
     doc = json.loads(js.read_text(), parse_constant=_refuse)
-    # whatever the noise does to the metrics, each is a number or null; the config's infinite
-    # shaping limits (shaping off) are null
+    # each statistic is a number or null; the config's infinite shaping limits (shaping off)
+    # are null
     stats = doc["summary"]["cubic"]
-    assert all(v is None or isinstance(v, float) for col in stats.values() for v in col.values())
+    assert all(
+        v is None or isinstance(v, float)
+        for col in stats.values()
+        if isinstance(col, dict)
+        for v in col.values()
+    )
     assert doc["config"]["experiment"]["shaping_rate"] is None
-    assert doc["randomization"]["noise"] == [1e308, 1e308, 1e308]
+    assert doc["randomization"]["noise"] == [1e12, 1e12, 1e12]
 
 
 def test_strict_dumps_writes_null_for_every_non_finite_kind():
