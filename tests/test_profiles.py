@@ -880,7 +880,7 @@ def test_registry_and_make():
     q = P.jerk_limited(start, goal, v_max=1.0, a_max=2.0, j_max=5.0)
     assert p.duration == q.duration
     with pytest.raises(InvalidParameterError, match="kind"):
-        P.make("s_curve", start, goal)
+        P.make("sigmoid", start, goal)  # unknown ("s_curve" is the paper's name of the cubic)
     with pytest.raises(InvalidParameterError, match="duration"):
         P.make("step", start, goal, duration=1.0)
     with pytest.raises(InvalidParameterError, match="j_max"):
@@ -1011,3 +1011,12 @@ def test_public_names_are_importable_from_the_package():
     namespace: dict[str, object] = {}
     exec(f"from mecanum_adrc.profiles import {', '.join(PUBLIC_NAMES)}", namespace)
     assert all(namespace[n] is getattr(P, n) for n in PUBLIC_NAMES)
+
+
+def test_the_paper_s_name_of_the_s_curve_is_accepted() -> None:
+    """Issue 15: ``make('s_curve')`` is the cubic (the paper calls the cubic scaling its
+    S-curve, docs/profiles.md)."""
+    a = P.make("s_curve", [0, 0, 0], [1, -1, 0], duration=2.0)
+    b = P.make("cubic", [0, 0, 0], [1, -1, 0], duration=2.0)
+    t = np.linspace(0.0, 2.0, 41)
+    np.testing.assert_array_equal(a.sample(t).position, b.sample(t).position)

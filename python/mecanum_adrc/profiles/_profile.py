@@ -481,6 +481,9 @@ PROFILES: dict[str, Callable[..., Profile]] = {
 }
 """Profile constructors by name, each ``f(start, goal, **options) -> Profile``."""
 
+ALIASES: dict[str, str] = {"s_curve": "cubic", "scurve": "cubic", "s-curve": "cubic"}
+"""The paper's names for profiles: its "S-curve" is the cubic time scaling (docs/profiles.md)."""
+
 
 def make(kind: str, start: Any, goal: Any, **options: Any) -> Profile:
     """Build a profile by name (for experiment configuration files).
@@ -488,7 +491,8 @@ def make(kind: str, start: Any, goal: Any, **options: Any) -> Profile:
     Parameters
     ----------
     kind : str
-        One of ``"step"``, ``"trapezoid"``, ``"cubic"``, ``"quintic"``, ``"jerk_limited"``.
+        One of ``"step"``, ``"trapezoid"``, ``"cubic"``, ``"quintic"``, ``"jerk_limited"``, or
+        an alias of :data:`ALIASES` (``"s_curve"``: the paper's name of the cubic).
     start, goal : array_like
         Poses ``(x, y, theta)`` (m, m, rad).
     **options
@@ -511,6 +515,8 @@ def make(kind: str, start: Any, goal: Any, **options: Any) -> Profile:
     >>> make("quintic", [0, 0, 0], [1, 0, 0], duration=2.0).duration
     2.0
     """
+    if isinstance(kind, str):
+        kind = ALIASES.get(kind, kind)
     fn = PROFILES[option(kind, "kind", sorted(PROFILES))]
     sig = inspect.signature(fn)
     try:
