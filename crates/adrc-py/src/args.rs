@@ -59,167 +59,79 @@ pub mod n {
     );
 }
 
-/// A finite real number (Python or numpy int or float; bool, complex, str refused).
-pub struct Real<N>(pub f64, PhantomData<N>);
+/// Declares an argument type: a newtype over the value the reader `$read(obj, name)` returns,
+/// with a `const fn of` for signature defaults and the `FromPyObject` that names the argument.
+macro_rules! argument {
+    ($(#[$doc:meta])* $ty:ident($value:ty) = $read:expr) => {
+        $(#[$doc])*
+        pub struct $ty<N>(pub $value, PhantomData<N>);
 
-impl<N> Real<N> {
-    /// A default value for a signature.
-    pub const fn of(x: f64) -> Self {
-        Self(x, PhantomData)
-    }
+        impl<N> $ty<N> {
+            /// A default value for a signature.
+            #[allow(dead_code)]
+            pub const fn of(x: $value) -> Self {
+                Self(x, PhantomData)
+            }
+        }
+
+        impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for $ty<N> {
+            type Error = PyErr;
+            fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+                let read: fn(&Bound<'py, PyAny>, &'static str) -> PyResult<$value> = $read;
+                read(&obj, N::NAME).map(|x| Self(x, PhantomData))
+            }
+        }
+    };
 }
 
-impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Real<N> {
-    type Error = PyErr;
-    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        scalar(&obj, N::NAME).map(Self::of)
-    }
-}
-
-/// A real number that may be infinite or NaN (limits where `inf` means off); the core checks.
-pub struct Limit<N>(pub f64, PhantomData<N>);
-
-impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Limit<N> {
-    type Error = PyErr;
-    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        real(&obj, N::NAME).map(|x| Self(x, PhantomData))
-    }
-}
-
-/// Three finite reals: a 1-D array or a sequence of length 3.
-pub struct Vec3<N>(pub [f64; 3], PhantomData<N>);
-
-impl<N> Vec3<N> {
-    /// A default value for a signature.
-    pub const fn of(v: [f64; 3]) -> Self {
-        Self(v, PhantomData)
-    }
-}
-
-impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Vec3<N> {
-    type Error = PyErr;
-    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        vec_n::<3>(&obj, N::NAME).map(Self::of)
-    }
-}
-
-/// Three reals that may be non-finite (a measurement: the fault policy handles those).
-pub struct Vec3Any<N>(pub [f64; 3], PhantomData<N>);
-
-impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Vec3Any<N> {
-    type Error = PyErr;
-    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        vec_n_any::<3>(&obj, N::NAME).map(|v| Self(v, PhantomData))
-    }
-}
-
-/// Four finite reals (one per wheel).
-pub struct Vec4<N>(pub [f64; 4], PhantomData<N>);
-
-impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Vec4<N> {
-    type Error = PyErr;
-    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        vec_n::<4>(&obj, N::NAME).map(|v| Self(v, PhantomData))
-    }
-}
-
-/// A value per axis: one finite real for every axis, or a sequence of three.
-pub struct PerAxis<N>(pub [f64; 3], PhantomData<N>);
-
-impl<N> PerAxis<N> {
-    /// A default value for a signature.
-    pub const fn of(v: [f64; 3]) -> Self {
-        Self(v, PhantomData)
-    }
-}
-
-impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for PerAxis<N> {
-    type Error = PyErr;
-    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        per_axis(&obj, N::NAME).map(Self::of)
-    }
-}
-
-/// [`PerAxis`] of limits that may be infinite (off).
-pub struct PerAxisLimit<N>(pub [f64; 3], PhantomData<N>);
-
-impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for PerAxisLimit<N> {
-    type Error = PyErr;
-    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        per_axis_any(&obj, N::NAME).map(|v| Self(v, PhantomData))
-    }
-}
-
-/// An `(N, 3)` array of finite reals, flat row-major.
-pub struct Rows3<N>(pub Vec<f64>, PhantomData<N>);
-
-impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Rows3<N> {
-    type Error = PyErr;
-    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        rows3(obj.py(), &obj, N::NAME).map(|v| Self(v, PhantomData))
-    }
-}
-
-/// An `(N, 3)` array of reals that may be non-finite (measurements).
-pub struct Rows3Any<N>(pub Vec<f64>, PhantomData<N>);
-
-impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Rows3Any<N> {
-    type Error = PyErr;
-    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        rows3_any(obj.py(), &obj, N::NAME).map(|v| Self(v, PhantomData))
-    }
-}
-
-/// A non-negative integer (Python or numpy int; bool refused).
-pub struct Count<N>(pub u64, PhantomData<N>);
-
-impl<N> Count<N> {
-    /// A default value for a signature.
-    pub const fn of(x: u64) -> Self {
-        Self(x, PhantomData)
-    }
-}
-
-impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Count<N> {
-    type Error = PyErr;
-    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        count(&obj, N::NAME).map(Self::of)
-    }
-}
-
-/// `True` or `False` (numbers refused, to catch swapped arguments).
-pub struct Flag<N>(pub bool, PhantomData<N>);
-
-impl<N> Flag<N> {
-    /// A default value for a signature.
-    pub const fn of(x: bool) -> Self {
-        Self(x, PhantomData)
-    }
-}
-
-impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Flag<N> {
-    type Error = PyErr;
-    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        bool_arg(&obj, N::NAME).map(Self::of)
-    }
-}
-
-/// A `str` (an option name; the core parses it).
-pub struct Text<N>(pub String, PhantomData<N>);
-
-impl<N> Text<N> {
-    /// A default value for a signature.
-    pub fn of(s: &str) -> Self {
-        Self(s.to_owned(), PhantomData)
-    }
-}
-
-impl<'a, 'py, N: Name> FromPyObject<'a, 'py> for Text<N> {
-    type Error = PyErr;
-    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        str_arg(&obj, N::NAME, "a str").map(|s| Self(s, PhantomData))
-    }
-}
+argument!(
+    /// A finite real number (Python or numpy int or float; bool, complex, str refused).
+    Real(f64) = scalar
+);
+argument!(
+    /// A real number that may be infinite or NaN (limits where `inf` means off); the core checks.
+    Limit(f64) = real
+);
+argument!(
+    /// Three finite reals: a 1-D array or a sequence of length 3.
+    Vec3([f64; 3]) = vec_n::<3>
+);
+argument!(
+    /// Three reals that may be non-finite (a measurement: the fault policy handles those).
+    Vec3Any([f64; 3]) = vec_n_any::<3>
+);
+argument!(
+    /// Four finite reals (one per wheel).
+    Vec4([f64; 4]) = vec_n::<4>
+);
+argument!(
+    /// A value per axis: one finite real for every axis, or a sequence of three.
+    PerAxis([f64; 3]) = per_axis
+);
+argument!(
+    /// [`PerAxis`] of limits that may be infinite (off).
+    PerAxisLimit([f64; 3]) = per_axis_any
+);
+argument!(
+    /// An `(N, 3)` array of finite reals, flat row-major.
+    Rows3(Vec<f64>) = |o, name| rows3(o.py(), o, name)
+);
+argument!(
+    /// An `(N, 3)` array of reals that may be non-finite (measurements).
+    Rows3Any(Vec<f64>) = |o, name| rows3_any(o.py(), o, name)
+);
+argument!(
+    /// A non-negative integer (Python or numpy int; bool refused).
+    Count(u64) = count
+);
+argument!(
+    /// `True` or `False` (numbers refused, to catch swapped arguments).
+    Flag(bool) = bool_arg
+);
+argument!(
+    /// A `str` (an option name; the core parses it).
+    Text(String) = |o, name| str_arg(o, name, "a str")
+);
 
 /// A pyclass that wraps one core value.
 pub trait Wraps: PyClass {

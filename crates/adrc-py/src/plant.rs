@@ -233,7 +233,7 @@ plant_class!(PyPaperPlant {
     #[new]
     #[pyo3(signature = (robot=None, *, dt=Real::of(adrc_core::ControllerOptions::DEFAULT_DT),
         mass_error=None, friction_error=None, disturbance=None,
-        integrator=Text::of(PaperPlantConfig::DEFAULT_INTEGRATOR.name()),
+        integrator=Text::of(PaperPlantConfig::DEFAULT_INTEGRATOR.name().to_owned()),
         substeps=Count::of(PaperPlantConfig::DEFAULT_SUBSTEPS as u64)),
         text_signature = "(robot=None, *, dt=0.001, mass_error=None, friction_error=None, \
         disturbance=None, integrator='rk4', substeps=10)")]

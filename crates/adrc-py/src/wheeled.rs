@@ -371,7 +371,7 @@ pub struct PySensors {
 #[pymethods]
 impl PySensors {
     #[new]
-    #[pyo3(signature = (*, source=Text::of(Sensors::default().source.name()), tracker_noise=None, imu_noise=None,
+    #[pyo3(signature = (*, source=Text::of(Sensors::default().source.name().to_owned()), tracker_noise=None, imu_noise=None,
         imu_bias=None, encoder_counts=None, speed_window=None, delay=None),
         text_signature = "(*, source='tracker', tracker_noise=None, imu_noise=None, \
         imu_bias=None, encoder_counts=None, speed_window=None, delay=None)")]
