@@ -49,3 +49,13 @@ def test_mismatched_periods_are_refused_in_the_core() -> None:
     z = np.zeros((4, 3))
     with pytest.raises(mecanum_adrc.InvalidParameterError, match="plant.dt"):
         mecanum_adrc.simulate(Controller(dt=1e-3), PaperPlant(dt=2e-3), z, z, z)
+
+
+def test_the_wheeled_plant_and_the_cli_default_to_the_same_sensors() -> None:
+    """`WheeledPlant()`, `Sensors()` and the default experiment (Config, the CLI) agree: the
+    paper's encoders + IMU."""
+    from mecanum_adrc import Sensors
+    from mecanum_adrc.config import Config
+
+    assert Sensors().source == WheeledPlant().sensors.source == Config().experiment.sensors
+    assert Sensors().source == "odometry_imu"

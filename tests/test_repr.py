@@ -137,6 +137,22 @@ def test_the_repr_of_a_stateful_class_shows_its_parameters(obj, shown):
         assert s in text
 
 
+def test_the_repr_of_a_controller_shows_its_robot_and_gains():
+    """The nominal model and the gains read back from the repr equal the controller's own."""
+    from mecanum_adrc import Gains
+
+    robot = Robot(mass=6.25, wheel_radius=0.05, d1=0.2, d2=0.15)
+    gains = Gains.from_bandwidth(wn=7.0, zeta=0.8)
+    text = repr(Controller(robot, gains))
+    inner_robot = re.search(r"robot=(Robot\([^)]*\([^)]*\)\))", text)
+    inner_gains = re.search(r"gains=(Gains\((?:[^()]|\([^)]*\))*\))", text)
+    assert inner_robot and inner_gains, text
+    assert inner_robot.group(1) == repr(robot)
+    assert inner_gains.group(1) == repr(gains)
+    k1 = re.search(r"k1=\(([^)]*)\)", inner_gains.group(1))
+    assert k1 and [float(v) for v in k1.group(1).split(",")] == pytest.approx([49.0] * 3)
+
+
 @pytest.mark.parametrize("cls", CLASSES, ids=lambda c: c.__name__)
 def test_no_repr_is_the_default_one(cls):
     default = {

@@ -164,17 +164,17 @@ def test_gains_outside_the_discrete_stability_region_are_refused() -> None:
     from mecanum_adrc import Gains, InvalidParameterError
 
     bad = Gains.from_bandwidth(wn=1500.0)
-    with pytest.raises(InvalidParameterError, match="stability region at dt = 0.001 s"):
+    with pytest.raises(InvalidParameterError, match="unstable at dt = 0.001 s"):
         Controller(gains=bad)
     with pytest.raises(InvalidParameterError, match=r"largest stable K2 on x is (1999|2000)\.\d"):
         Controller(gains=Gains(k2=2500.0))
     c = Controller()
-    with pytest.raises(InvalidParameterError, match="stability region"):
+    with pytest.raises(InvalidParameterError, match="unstable at dt"):
         c.set_gains(bad)
     assert c.gains == Gains()
     snap = c.snapshot()
     snap[1 + 9 + 15 : 1 + 9 + 18] = 1e9  # k2
-    with pytest.raises(InvalidParameterError, match="stability region"):
+    with pytest.raises(InvalidParameterError, match="unstable at dt"):
         Controller.from_state(snap)
 
 
@@ -196,7 +196,7 @@ def test_both_sides_of_the_k2_boundary(observer: str) -> None:
     c.reset([0.0, 0.0, 0.0])
     peak = max(np.abs(c.step(Z, target)).max() for _ in range(3000))
     assert peak <= 2.0 * kick
-    with pytest.raises(InvalidParameterError, match="stability region"):
+    with pytest.raises(InvalidParameterError, match="unstable at dt"):
         Controller(gains=Gains(k2=1.005 * limit), observer=observer)
     ref = reference.ReferenceController(None, {"k2": [1.15 * limit] * 3}, 1e-3, observer=observer)
     ref.reset([0.0, 0.0, 0.0])

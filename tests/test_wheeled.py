@@ -165,7 +165,7 @@ def test_encoder_quantization():
 def test_pose_noise_statistics():
     """Mean and standard deviation of y - q against bias and sigma; 5-sigma tolerances from the
     sample size (sd of the mean sigma / sqrt n, of the sample sd sigma / sqrt(2 n))."""
-    sensors = Sensors(tracker_noise=1e-3, imu_noise=2e-3, imu_bias=-5e-3)
+    sensors = Sensors(source="tracker", tracker_noise=1e-3, imu_noise=2e-3, imu_bias=-5e-3)
     plant = WheeledPlant(sensors=sensors, seed=99)
     plant.reset([0.1, 0.2, 0.3])
     n = 20_000
@@ -185,7 +185,9 @@ def test_pose_noise_statistics():
 
 
 def test_measurement_delay():
-    plant = WheeledPlant(sensors=Sensors(tracker_noise=0, imu_noise=0, imu_bias=0, delay=3))
+    plant = WheeledPlant(
+        sensors=Sensors(source="tracker", tracker_noise=0, imu_noise=0, imu_bias=0, delay=3)
+    )
     poses = []
     for k in range(20):
         poses.append(plant.pose)

@@ -855,10 +855,10 @@ class Sensors:
 
     Parameters
     ----------
-    source : {"tracker", "odometry", "odometry_imu"}
-        Pose measurement: external tracker for x, y plus IMU yaw (default); dead reckoning from
-        the encoders alone; encoders for x, y rotated by the IMU yaw, IMU for theta (the paper's
-        sensors).
+    source : {"odometry_imu", "tracker", "odometry"}
+        Pose measurement: encoders for x, y rotated by the IMU yaw, IMU for theta (the paper's
+        sensors; the default, as in ``Config`` and the CLI); external tracker for x, y plus IMU
+        yaw; dead reckoning from the encoders alone.
     tracker_noise : float
         Standard deviation of the tracker's x and y noise (m), default 5e-4.
     imu_noise : float
@@ -876,7 +876,7 @@ class Sensors:
     def __new__(
         cls,
         *,
-        source: str = "tracker",
+        source: str = "odometry_imu",
         tracker_noise: float | None = None,
         imu_noise: float | None = None,
         imu_bias: float | None = None,

@@ -41,6 +41,18 @@ pub enum AdrcError {
         expected: &'static str,
         got: String,
     },
+    /// Gains whose discrete closed loop is unstable at the control period (docs/model.md,
+    /// section 10).
+    #[error(
+        "gains are unstable at dt = {dt} s: the closed loop's spectral radius on {axis} is \
+         {radius:.4} > 1 (docs/model.md section 10); {hint}"
+    )]
+    Unstable {
+        axis: &'static str,
+        dt: f64,
+        radius: f64,
+        hint: String,
+    },
 }
 
 /// Result alias of the core.

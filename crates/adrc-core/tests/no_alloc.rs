@@ -1,7 +1,9 @@
-//! The per-step paths allocate nothing: a counting global allocator around them.
+//! The per-step paths allocate nothing: a counting global allocator around them. The count is
+//! per thread, so that the test harness's own threads (output capture, timers) cannot make the
+//! test fail.
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use adrc_core::{
     Controller, ControllerOptions, Disturbance, Gains, Integrator, ObserverKind, PaperPlant,
@@ -11,18 +13,30 @@ use nalgebra::Vector3;
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// One more allocation on this thread (`try_with`: never during the thread's teardown).
+fn count() {
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+/// Allocations made on this thread so far.
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -59,7 +73,7 @@ fn controller_and_plant_steps_do_not_allocate() {
                 let mut p = PaperPlant::new(&robot, cfg, opts.dt).unwrap();
                 let target = Vector3::new(-0.2, 0.2, 0.0);
                 let z = Vector3::zeros();
-                let before = ALLOCATIONS.load(Ordering::SeqCst);
+                let before = allocations();
                 let mut sum = 0.0;
                 c.set_shaping([200.0; 3], [1e4; 3]).unwrap();
                 for k in 0..10_000 {
@@ -75,7 +89,7 @@ fn controller_and_plant_steps_do_not_allocate() {
                     let tau = c.step_at(&y, &target, &z, &z, Some(t)).unwrap();
                     sum += tau[0];
                 }
-                let after = ALLOCATIONS.load(Ordering::SeqCst);
+                let after = allocations();
                 assert_eq!(after - before, 0, "{observer:?} {integrator:?} {d:?}");
                 assert!(sum.is_finite());
             }

@@ -533,6 +533,7 @@ fn encoder_quantization() {
 fn pose_noise_statistics() {
     let robot = Robot::paper();
     let sensors = Sensors {
+        source: PoseSource::Tracker,
         tracker_noise: 2e-3,
         imu_noise: 4e-3,
         imu_bias: 0.01,

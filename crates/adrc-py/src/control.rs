@@ -408,7 +408,9 @@ impl PyController {
     fn __repr__(&self) -> String {
         let o = self.inner.options();
         format!(
-            "Controller(dt={}, observer={:?}, rejection={})",
+            "Controller(robot={}, gains={}, dt={}, observer={:?}, rejection={})",
+            crate::types::robot_repr(self.inner.robot()),
+            crate::types::gains_repr(self.inner.gains()),
             o.dt,
             o.observer.name(),
             if o.rejection { "True" } else { "False" }

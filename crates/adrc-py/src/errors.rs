@@ -27,7 +27,8 @@ impl From<PyAdrcError> for PyErr {
             | AdrcError::NonPositive { .. }
             | AdrcError::Negative { .. }
             | AdrcError::OutOfRange { .. }
-            | AdrcError::UnknownOption { .. } => InvalidParameterError::new_err(msg),
+            | AdrcError::UnknownOption { .. }
+            | AdrcError::Unstable { .. } => InvalidParameterError::new_err(msg),
         }
     }
 }

@@ -101,12 +101,7 @@ impl PyRobot {
     }
 
     fn __repr__(&self) -> String {
-        let r = &self.inner;
-        let f = r.friction();
-        format!(
-            "Robot(mass={}, wheel_radius={}, d1={}, d2={}, platform_inertia={}, wheel_inertia={}, friction=({}, {}, {}))",
-            r.mass(), r.wheel_radius(), r.d1(), r.d2(), r.platform_inertia(), r.wheel_inertia(), f[0], f[1], f[2]
-        )
+        robot_repr(&self.inner)
     }
 
     fn __reduce__<'py>(
@@ -224,17 +219,7 @@ impl PyGains {
     }
 
     fn __repr__(&self) -> String {
-        let g = &self.inner;
-        let f = |v: &Vector3<f64>| format!("({}, {}, {})", v[0], v[1], v[2]);
-        format!(
-            "Gains(c1={}, c2={}, c3={}, cutoff={}, k1={}, k2={})",
-            f(&g.observer.c1),
-            f(&g.observer.c2),
-            f(&g.observer.c3),
-            f(&g.cutoff),
-            f(&g.k1),
-            f(&g.k2)
-        )
+        gains_repr(&self.inner)
     }
 
     fn __reduce__<'py>(
@@ -397,4 +382,27 @@ impl PyKinematics {
 fn heading(theta: Option<Real<n::theta>>) -> adrc_core::Result<f64> {
     let t = theta.map_or(0.0, |t| t.0);
     adrc_core::error::within("theta", t, -MAX_SIGNAL, MAX_SIGNAL, "rad")
+}
+
+/// `Robot(...)` as Python would construct it (also used inside `Controller`'s repr).
+pub(crate) fn robot_repr(r: &Robot) -> String {
+    let f = r.friction();
+    format!(
+        "Robot(mass={}, wheel_radius={}, d1={}, d2={}, platform_inertia={}, wheel_inertia={}, friction=({}, {}, {}))",
+        r.mass(), r.wheel_radius(), r.d1(), r.d2(), r.platform_inertia(), r.wheel_inertia(), f[0], f[1], f[2]
+    )
+}
+
+/// `Gains(...)` as Python would construct it (also used inside `Controller`'s repr).
+pub(crate) fn gains_repr(g: &Gains) -> String {
+    let f = |v: &Vector3<f64>| format!("({}, {}, {})", v[0], v[1], v[2]);
+    format!(
+        "Gains(c1={}, c2={}, c3={}, cutoff={}, k1={}, k2={})",
+        f(&g.observer.c1),
+        f(&g.observer.c2),
+        f(&g.observer.c3),
+        f(&g.cutoff),
+        f(&g.k1),
+        f(&g.k2)
+    )
 }

@@ -373,7 +373,7 @@ impl PySensors {
     #[new]
     #[pyo3(signature = (*, source=Text::of(Sensors::default().source.name().to_owned()), tracker_noise=None, imu_noise=None,
         imu_bias=None, encoder_counts=None, speed_window=None, delay=None),
-        text_signature = "(*, source='tracker', tracker_noise=None, imu_noise=None, \
+        text_signature = "(*, source='odometry_imu', tracker_noise=None, imu_noise=None, \
         imu_bias=None, encoder_counts=None, speed_window=None, delay=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(

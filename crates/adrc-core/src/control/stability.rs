@@ -204,7 +204,7 @@ pub fn spectral_radius(
 /// the spectral radius and the largest stable K2 for the other gains.
 ///
 /// # Errors
-/// [`AdrcError::OutOfRange`] naming `gains`.
+/// [`AdrcError::Unstable`] naming the axis, the radius and the hint.
 pub fn check(
     robot: &Robot,
     gains: &Gains,
@@ -242,8 +242,9 @@ pub fn check(
             }
         }
         format!(
-            "with these K1, C1, C2, C3 and cut-off the largest stable K2 on {axis} is {lo:.1} 1/s \
-             (about 2 / dt = {:.1})",
+            "with these K1, C1, C2, C3 and cut-off the largest stable K2 on {axis} is {lo:.4} 1/s \
+             (K2 = {} given; K2 < 2 / dt = {:.4} is necessary), or shorten dt",
+            gains.k2[i],
             2.0 / dt
         )
     } else {
@@ -260,12 +261,11 @@ pub fn check(
              dt{explicit_c1}"
         )
     };
-    Err(AdrcError::OutOfRange {
-        name: "gains",
-        expected: format!(
-            "inside the discrete stability region at dt = {dt} s (closed-loop spectral radius <= 1; docs/model.md section 10); {hint}"
-        ),
-        value: rho[i],
+    Err(AdrcError::Unstable {
+        axis,
+        dt,
+        radius: rho[i],
+        hint,
     })
 }
 

@@ -15,12 +15,13 @@ use crate::rng::Rng;
 /// Where the pose measurement `y` comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum PoseSource {
-    /// External tracker for x, y (Gaussian noise), IMU for theta (noise and bias). Default.
-    #[default]
+    /// External tracker for x, y (Gaussian noise), IMU for theta (noise and bias).
     Tracker,
     /// Dead reckoning from the encoders alone: x, y and theta through the pseudo-inverse J*.
     Odometry,
     /// The paper's sensor set: x, y from the encoders, rotated by the IMU yaw; theta from the IMU.
+    /// The default (as in the CLI's and `Config`'s default experiment).
+    #[default]
     OdometryImu,
 }
 
@@ -139,7 +140,7 @@ impl Sensors {
 impl Default for Sensors {
     fn default() -> Self {
         Self {
-            source: PoseSource::Tracker,
+            source: PoseSource::OdometryImu,
             tracker_noise: Self::DEFAULT_TRACKER_NOISE,
             imu_noise: Self::DEFAULT_IMU_NOISE,
             imu_bias: Self::DEFAULT_IMU_BIAS,
