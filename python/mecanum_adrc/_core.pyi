@@ -51,6 +51,10 @@ DEFAULT_WHEELED_SUBSTEPS: int
 """Default RK4 sub-steps per period of the wheeled plant."""
 DEFAULT_BATTERY_VOLTAGE: float
 """Default battery voltage of the wheeled plant (V)."""
+DEFAULT_RANDOMIZATION_ROLLING: float
+"""Default Monte-Carlo half-width of the rolling-resistance multiplier (relative): 0.5."""
+DEFAULT_RANDOMIZATION_RIPPLE: float
+"""Default Monte-Carlo half-width of the roller-ripple multiplier (relative): 0.5."""
 DT_RANGE: tuple[float, float]
 """Accepted control periods (s), for every period everywhere."""
 MAX_SIGNAL: float

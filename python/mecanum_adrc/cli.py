@@ -122,6 +122,18 @@ def _parser() -> argparse.ArgumentParser:
     m.add_argument("--inertia", type=float, default=0.2, help="relative inertia half-width")
     m.add_argument("--friction", type=float, default=0.5, help="relative friction half-width")
     m.add_argument(
+        "--rolling",
+        type=float,
+        default=Randomization.rolling,
+        help="relative rolling-resistance half-width (wheeled plant; default 0.5)",
+    )
+    m.add_argument(
+        "--ripple",
+        type=float,
+        default=Randomization.ripple,
+        help="relative roller-ripple half-width (wheeled plant; default 0.5)",
+    )
+    m.add_argument(
         "--disturbance",
         type=float,
         nargs=3,
@@ -367,6 +379,8 @@ def _montecarlo(args: argparse.Namespace) -> int:
         motor=args.motor,
         disturbance=tuple(args.disturbance),
         noise=tuple(args.noise),
+        rolling=args.rolling,
+        ripple=args.ripple,
     )
     results = _in_worker(
         run_monte_carlo,

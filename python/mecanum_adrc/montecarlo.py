@@ -72,6 +72,16 @@ class Randomization:
         only; default (5, 5, 0.2), inside the observer's C3 bound (12.5 N, 12.5 N, 0.48 N m).
     noise : tuple of 3 floats
         Standard deviation of Gaussian measurement noise (m, m, rad); default (1e-5, 1e-5, 1e-4).
+    rolling : float
+        Relative half-width in [0, 1) of the rolling-resistance multiplier (wheels and rollers
+        together, ``Multipliers.rolling_resistance``), wheeled plant only; default 0.5
+        (``_core.DEFAULT_RANDOMIZATION_ROLLING``; docs/plant.md, 8). 0: every trial has the
+        nominal rolling resistance.
+    ripple : float
+        Relative half-width in [0, 1) of the roller-ripple amplitude multiplier
+        (``Multipliers.ripple``), wheeled plant only; default 0.5
+        (``_core.DEFAULT_RANDOMIZATION_RIPPLE``). Both are drawn after every other draw of a
+        trial, so that changing them leaves the other draws as they are.
     """
 
     mass: float = 0.2
@@ -80,11 +90,13 @@ class Randomization:
     motor: float = 0.1
     disturbance: tuple[float, float, float] = (5.0, 5.0, 0.2)
     noise: tuple[float, float, float] = (1e-5, 1e-5, 1e-4)
+    rolling: float = _core.DEFAULT_RANDOMIZATION_ROLLING
+    ripple: float = _core.DEFAULT_RANDOMIZATION_RIPPLE
 
     def __post_init__(self) -> None:
         # Types only: the values (ranges, finiteness, lengths) are checked when a run uses them,
         # so that a Randomization can be built first and rejected by monte_carlo.
-        for name in ("mass", "inertia", "friction", "motor"):
+        for name in ("mass", "inertia", "friction", "motor", "rolling", "ripple"):
             _validate.real(getattr(self, name), name)
         for name in ("disturbance", "noise"):
             _validate.vector(getattr(self, name), name, None, finite=False)
@@ -220,7 +232,7 @@ def monte_carlo(
         chunk = trials if progress is None else max(1, math.ceil(trials / 50))
     pos, vel, acc = ref.position, ref.velocity, ref.acceleration
     move: dict[str, Any] = {"start": exp.start, "goal": exp.goal, "held_scale": scale}
-    widths = dataclasses.asdict(rnd)  # mass, inertia, friction, motor, disturbance, noise
+    widths = dataclasses.asdict(rnd)  # the widths, disturbance, noise, rolling, ripple
     for name in ("disturbance", "noise"):  # read here, as plain tuples (the core checks values)
         widths[name] = tuple(_validate.vector(getattr(rnd, name), name, 3, finite=False))
     parts: list[dict[str, np.ndarray]] = []

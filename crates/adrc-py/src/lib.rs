@@ -49,6 +49,14 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         "DEFAULT_BATTERY_VOLTAGE",
         adrc_core::WheeledPlantConfig::DEFAULT_BATTERY_VOLTAGE,
     )?;
+    m.add(
+        "DEFAULT_RANDOMIZATION_ROLLING",
+        adrc_core::Randomization::DEFAULT_ROLLING,
+    )?;
+    m.add(
+        "DEFAULT_RANDOMIZATION_RIPPLE",
+        adrc_core::Randomization::DEFAULT_RIPPLE,
+    )?;
     m.add("DT_RANGE", adrc_core::error::DT_RANGE)?;
     m.add("MAX_SIGNAL", adrc_core::error::MAX_SIGNAL)?;
     m.add("MAX_GAIN", adrc_core::error::MAX_GAIN)?;

@@ -309,9 +309,7 @@ pub fn monte_carlo_randomized<C: Control + Clone + Sync>(
         AnyPlant::Wheeled(p) => {
             let (robot, base, dt) = (*p.robot(), *p.config(), p.dt());
             monte_carlo(first, trials, seed, threads, reference, mv, |rng, _| {
-                let mut cfg = randomization.draw_wheeled(&base, rng);
-                let noise_seed = rng.next_u64();
-                randomization.draw_rolling(&mut cfg, rng);
+                let (cfg, noise_seed) = randomization.draw_wheeled_trial(&base, rng);
                 let plant = Noisy::new(WheeledPlant::new(&robot, cfg, dt)?, noise, noise_seed)?;
                 Ok((controller.clone(), plant))
             })

@@ -125,6 +125,20 @@ impl Randomization {
         cfg
     }
 
+    /// Draws one trial's whole wheeled plant from `base`: [`Self::draw_wheeled`], the seed of
+    /// the Gaussian measurement noise, then [`Self::draw_rolling`]. Returns the configuration
+    /// and the noise seed (the trial builder of `monte_carlo_randomized`).
+    pub fn draw_wheeled_trial(
+        &self,
+        base: &WheeledPlantConfig,
+        rng: &mut Rng,
+    ) -> (WheeledPlantConfig, u64) {
+        let mut cfg = self.draw_wheeled(base, rng);
+        let noise_seed = rng.next_u64();
+        self.draw_rolling(&mut cfg, rng);
+        (cfg, noise_seed)
+    }
+
     /// Draws one trial's paper plant configuration (uncertainty and disturbance) from `base`,
     /// then the noise seed, in that order.
     pub fn draw_paper(
@@ -148,5 +162,62 @@ impl Randomization {
         cfg.uncertainty = Uncertainty::new(robot, dm, dmu)?;
         cfg.disturbance = Disturbance::Constant(delta);
         Ok((cfg, rng.next_u64()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn widths(rolling: f64, ripple: f64) -> Randomization {
+        Randomization::new(0.2, 0.2, 0.5, 0.1, [0.0; 3], [0.0; 3])
+            .and_then(|r| r.with_rolling(rolling, ripple))
+            .unwrap()
+    }
+
+    /// A width of 0 leaves the multiplier at the base value exactly; a width w draws it in
+    /// `[1 - w, 1 + w]` and spreads it over that range; the other draws do not depend on it.
+    #[test]
+    fn rolling_and_ripple_widths_bound_their_draws() {
+        let base = WheeledPlantConfig::default();
+        let draw = |r: &Randomization, i: u64| r.draw_wheeled_trial(&base, &mut Rng::new(i));
+        for i in 0..200 {
+            let (c, _) = draw(&widths(0.0, 0.0), i);
+            assert_eq!(c.multipliers.rolling_resistance, 1.0);
+            assert_eq!(c.multipliers.ripple, 1.0);
+        }
+        let (w_roll, w_rip) = (0.3, 0.2);
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for i in 0..2000 {
+            let (c, seed) = draw(&widths(w_roll, w_rip), i);
+            let (c0, seed0) = draw(&widths(0.0, 0.0), i);
+            let m = [c.multipliers.rolling_resistance, c.multipliers.ripple];
+            for (j, w) in [w_roll, w_rip].into_iter().enumerate() {
+                assert!(m[j] >= 1.0 - w && m[j] <= 1.0 + w, "{j}: {}", m[j]);
+                lo[j] = lo[j].min(m[j]);
+                hi[j] = hi[j].max(m[j]);
+            }
+            // Drawn last: the rest of the trial is the same as with the widths at 0.
+            let restored = without_rolling(&c);
+            assert_eq!(restored, c0.multipliers);
+            assert_eq!((c.seed, seed), (c0.seed, seed0));
+        }
+        // 2000 uniform draws: the extremes lie within 1 % of the width of the bounds.
+        for (j, w) in [w_roll, w_rip].into_iter().enumerate() {
+            assert!(
+                lo[j] < 1.0 - 0.99 * w && hi[j] > 1.0 + 0.99 * w,
+                "{lo:?} {hi:?}"
+            );
+        }
+        assert!(widths(0.0, 0.0).with_rolling(1.0, 0.0).is_err());
+        assert!(widths(0.0, 0.0).with_rolling(0.0, -0.1).is_err());
+    }
+
+    fn without_rolling(c: &WheeledPlantConfig) -> crate::plant::Multipliers {
+        crate::plant::Multipliers {
+            rolling_resistance: 1.0,
+            ripple: 1.0,
+            ..c.multipliers
+        }
     }
 }
