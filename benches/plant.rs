@@ -40,20 +40,33 @@ fn bench(c: &mut Criterion) {
             b.iter(|| black_box(p.advance(black_box(&Vector3::new(0.1, 0.2, 0.0)))))
         });
     }
-    let mut w = WheeledPlant::new(&robot, WheeledPlantConfig::default(), common::DT).unwrap();
-    c.bench_function("wheeled_rk4_10", |b| {
-        b.iter(|| black_box(w.advance(black_box(&Vector3::new(0.5, 0.5, 0.0)))))
-    });
-    // The first model's physics (no rolling resistance, no ripple, full compensation).
+    // The wheeled plant: the default (linearly implicit ROS2, one sub-step per period) and the
+    // first formulation (RK4, 10 sub-steps), on the defaults' physics and on the first model's
+    // (no rolling resistance, no ripple, full compensation).
     let first = WheeledPlantConfig {
         contact: Contact::ideal_rollers(),
         compensation_fraction: 1.0,
         ..WheeledPlantConfig::default()
     };
-    let mut w = WheeledPlant::new(&robot, first, common::DT).unwrap();
-    c.bench_function("wheeled_rk4_10_ideal_rollers", |b| {
-        b.iter(|| black_box(w.advance(black_box(&Vector3::new(0.5, 0.5, 0.0)))))
-    });
+    let rk4 = WheeledPlantConfig::rk4();
+    for (name, cfg) in [
+        ("wheeled_ros2_1", WheeledPlantConfig::default()),
+        ("wheeled_rk4_10", rk4),
+        ("wheeled_ros2_1_ideal_rollers", first),
+        (
+            "wheeled_rk4_10_ideal_rollers",
+            WheeledPlantConfig {
+                integrator: rk4.integrator,
+                substeps: rk4.substeps,
+                ..first
+            },
+        ),
+    ] {
+        let mut w = WheeledPlant::new(&robot, cfg, common::DT).unwrap();
+        c.bench_function(name, |b| {
+            b.iter(|| black_box(w.advance(black_box(&Vector3::new(0.5, 0.5, 0.0)))))
+        });
+    }
 }
 
 criterion_group!(plant, bench);

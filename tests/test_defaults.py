@@ -22,7 +22,11 @@ def test_signature_defaults_are_the_core_constants() -> None:
     assert _default(PaperPlant, "substeps") == _core.DEFAULT_SUBSTEPS
     assert _default(PaperPlant, "integrator") == _core.DEFAULT_INTEGRATOR
     assert _default(WheeledPlant, "dt") == _core.DEFAULT_DT
-    assert _default(WheeledPlant, "substeps") == _core.DEFAULT_WHEELED_SUBSTEPS
+    # The wheeled plant's sub-steps default to its integrator's (None in the signature).
+    assert _default(WheeledPlant, "substeps") is None
+    assert _default(WheeledPlant, "integrator") == "rosenbrock"
+    assert WheeledPlant().substeps == _core.DEFAULT_WHEELED_SUBSTEPS == 1
+    assert WheeledPlant(integrator="rk4").substeps == _core.DEFAULT_WHEELED_RK4_SUBSTEPS == 10
     assert _default(WheeledPlant, "battery_voltage") == _core.DEFAULT_BATTERY_VOLTAGE
 
 

@@ -206,10 +206,11 @@ CASES.flag(
     keyword(WheeledPlant, "friction_compensation"),
     required=True,
 )
+CASES.option("WheeledPlant", "integrator", keyword(WheeledPlant, "integrator"))
 CASES.count(
     "WheeledPlant",
     "substeps",
-    keyword(WheeledPlant, "substeps"),
+    lambda v: WheeledPlant(integrator="rk4", substeps=v),  # RK4: bounded by the stiffness
     valid=20,
     minimum=1,
     extra={"too_few_for_stiffness": (1, VALUE)},

@@ -211,7 +211,11 @@ def test_lumped_disturbance_and_time():
         (lambda: WheeledPlant(dt=0.0), "dt"),
         (lambda: WheeledPlant(battery_voltage=-12.0), "battery_voltage"),
         (lambda: WheeledPlant(substeps=0), "substeps"),
-        (lambda: WheeledPlant(contact=_legacy_contact(slip_velocity=1e-5)), "substeps"),
+        # RK4 is limited by the stiffest rate; the linearly implicit default is not.
+        (
+            lambda: WheeledPlant(integrator="rk4", contact=_legacy_contact(slip_velocity=1e-5)),
+            "substeps",
+        ),
         (lambda: WheeledPlant(seed=-1), "seed"),
         (lambda: WheeledPlant(multipliers=Multipliers(efficiency=1.6)), "efficiency"),
         (lambda: Motor(resistance=-2.4), "resistance"),
@@ -266,7 +270,7 @@ def test_parameter_classes():
         assert type(obj).__name__ in repr(obj)
     plant = WheeledPlant(multipliers=Multipliers(resistance=1.1), seed=7)
     assert plant.true_motor.resistance == pytest.approx(1.1 * plant.motor.resistance)
-    assert plant.seed == 7 and plant.substeps == 10 and plant.friction_compensation
+    assert plant.seed == 7 and plant.substeps == 1 and plant.friction_compensation
     assert plant.sensors == Sensors() and plant.contact == Contact.ideal_rollers()
     assert plant.multipliers == Multipliers(resistance=1.1)
     assert plant.robot == ROBOT
@@ -298,3 +302,26 @@ def test_new_physics_defaults_and_round_trip():
     assert ideal.rolling_resistance == ideal.roller_resistance == ideal.ripple == 0.0
     m = Multipliers(rolling_resistance=1.3, ripple=0.7)
     assert pickle.loads(pickle.dumps(m)) == m
+
+
+def test_integrator_option_and_the_two_schemes_agree():
+    """The default (linearly implicit ROS2, one sub-step) against the first formulation (RK4,
+    10 sub-steps) on a 0.5 s push of 5 N along x with exact sensors: the same pose within 0.1 %
+    of the travel (the tolerance of crates/adrc-core/tests/integrator.rs, from its convergence
+    study; with the default 2256-count encoders a count edge crossed at another time makes the
+    difference a whole count instead)."""
+    a, b = _WheeledPlant(), _WheeledPlant(integrator="rk4")
+    assert (a.integrator, a.substeps, b.integrator, b.substeps) == ("rosenbrock", 1, "rk4", 10)
+    a = _WheeledPlant(sensors=Sensors.ideal())
+    b = _WheeledPlant(sensors=Sensors.ideal(), integrator="rk4")
+    for _ in range(500):
+        a.advance([5.0, 0.0, 0.0])
+        b.advance([5.0, 0.0, 0.0])
+    travel = abs(b.pose[0])
+    assert travel > 0.01
+    assert np.max(np.abs(a.pose - b.pose)) < 1e-3 * travel
+    with pytest.raises(InvalidParameterError, match="integrator"):
+        _WheeledPlant(integrator="euler")
+    with pytest.raises(InvalidParameterError, match="substeps"):
+        _WheeledPlant(integrator="rk4", substeps=1)  # RK4 beyond its stability limit
+    assert _WheeledPlant(substeps=1).substeps == 1

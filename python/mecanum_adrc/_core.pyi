@@ -48,7 +48,9 @@ DEFAULT_SUBSTEPS: int
 DEFAULT_INTEGRATOR: str
 """Default integrator of the paper plant: ``'rk4'``."""
 DEFAULT_WHEELED_SUBSTEPS: int
-"""Default RK4 sub-steps per period of the wheeled plant."""
+"""Default sub-steps per period of the wheeled plant (its default integrator, ROS2): 1."""
+DEFAULT_WHEELED_RK4_SUBSTEPS: int
+"""Default sub-steps per period of the wheeled plant with ``integrator="rk4"``: 10."""
 DEFAULT_BATTERY_VOLTAGE: float
 """Default battery voltage of the wheeled plant (V)."""
 DEFAULT_RANDOMIZATION_ROLLING: float
@@ -1006,7 +1008,8 @@ class WheeledPlant:
     Each period the driver turns the world-frame force tau into wheel torques (minimum-norm
     allocation at the measured heading), then into voltages with the inverse motor model
     V = R i + Ke G w_hat, i = (tau_w / (eta G) + f_c friction(G w_hat)) / Kt, at the encoder speed
-    estimate w_hat, clipped to +-battery_voltage; RK4 integrates ``substeps`` sub-steps.
+    estimate w_hat, clipped to +-battery_voltage, and held while the integrator advances
+    ``substeps`` sub-steps (docs/plant.md, 6).
 
     Parameters
     ----------
@@ -1032,9 +1035,13 @@ class WheeledPlant:
         That fraction f_c in [0, 1], default 0.5: the lowest true/nominal motor-friction ratio
         of the Monte-Carlo range, so that the driver never over-compensates
         (docs/heading-loss.md).
-    substeps : int
-        RK4 sub-steps per period, default 10; rejected when too few for the stiffness of the
-        contact and friction laws.
+    integrator : str
+        "rosenbrock" (default): the linearly implicit ROS2, L-stable, one sub-step per period by
+        default; or "rk4": the first formulation, classical RK4 with explicit sub-steps.
+    substeps : int, optional
+        Sub-steps per period; None: the integrator's default (``DEFAULT_WHEELED_SUBSTEPS`` = 1
+        for "rosenbrock", ``DEFAULT_WHEELED_RK4_SUBSTEPS`` = 10 for "rk4"). With "rk4" rejected
+        when too few for the stiffness of the contact and friction laws.
     seed : int
         Seed of the sensor noise (0 <= seed < 2^64), default 0; ``reset`` restarts the stream.
 
@@ -1056,7 +1063,8 @@ class WheeledPlant:
         battery_voltage: float | None = 12.0,
         friction_compensation: bool = True,
         compensation_fraction: float | None = 0.5,
-        substeps: int | None = 10,
+        integrator: str | None = "rosenbrock",
+        substeps: int | None = None,
         seed: int | None = 0,
     ) -> WheeledPlant: ...
     def reset(self, q0: _Vec | None = (0.0, 0.0, 0.0), v0: _Vec | None = (0.0, 0.0, 0.0)) -> None:
@@ -1109,8 +1117,11 @@ class WheeledPlant:
     def friction_compensation(self) -> bool:
         """Whether the driver compensates the modelled motor friction."""
     @property
+    def integrator(self) -> str:
+        """The integrator: "rosenbrock" (linearly implicit ROS2) or "rk4"."""
+    @property
     def substeps(self) -> int:
-        """RK4 sub-steps per control period."""
+        """Sub-steps per control period."""
     @property
     def seed(self) -> int:
         """Seed of the measurement noise."""
@@ -1167,3 +1178,9 @@ class WheeledPlant:
     @property
     def lag_inertia(self) -> float:
         """Apparent extra wheel inertia of the speed-estimate lag (kg m^2)."""
+    def equivalent_robot(self) -> Robot:
+        """The controller's nominal Robot from this plant's no-slip equivalent model
+        (docs/plant.md 5.1), computed from the NOMINAL parameters (multipliers at 1): mass,
+        geometry and yaw inertia as ``robot``, ``wheel_inertia = effective_wheel_inertia +
+        lag_inertia`` (kg m^2), ``friction = equivalent_friction``; its ``inertia`` is
+        ``equivalent_inertia``."""

@@ -17,7 +17,8 @@ Schema (units in brackets)::
                   sensors = "odometry_imu" | "tracker" | "odometry" | "ideal" (wheeled plant),
                   profiles = [...], accel_fraction (trapezoid) [-],
                   shaping_rate [N/s], shaping_jerk [N/s^2] (inf: no shaped runs),
-                  anti_windup = true | false
+                  anti_windup = true | false,
+                  controller_model = "equivalent" | "nominal"
 """
 
 from __future__ import annotations
@@ -42,6 +43,7 @@ else:  # pragma: no cover - exercised on Python 3.10 only
 __all__ = [
     "Config",
     "ControllerConfig",
+    "CONTROLLER_MODELS",
     "ExperimentConfig",
     "PLANTS",
     "PROFILE_ORDER",
@@ -57,6 +59,8 @@ PROFILE_ORDER: tuple[str, ...] = ("step", "trapezoid", "cubic", "quintic", "jerk
 PLANTS: tuple[str, ...] = ("wheeled", "paper", "mujoco")
 #: Sensor sets of the wheeled plant ("ideal": the exact pose).
 SENSORS: tuple[str, ...] = ("odometry_imu", "tracker", "odometry", "ideal")
+#: The controller's nominal model: the robot as configured, or the plant's no-slip equivalent.
+CONTROLLER_MODELS: tuple[str, ...] = ("nominal", "equivalent")
 
 _ROBOT_KEYS = ("mass", "wheel_radius", "d1", "d2", "platform_inertia", "wheel_inertia", "friction")
 _GAIN_KEYS = ("c1", "c2", "c3", "cutoff", "k1", "k2")
@@ -105,6 +109,13 @@ class ExperimentConfig:
     anti_windup : bool
         Feed the force the saturated motors actually deliver back to the observer (default
         True); False models a loop without that feedback.
+    controller_model : str
+        The controller's nominal model: "equivalent" (default: the plant's no-slip equivalent,
+        ``WheeledPlant.equivalent_robot()``, with the rotor and speed-lag inertia and the
+        equivalent friction, computed from the nominal plant, never from a randomized trial's;
+        docs/plant.md 5.4) or "nominal" (the configured robot: the paper's M and mu). Plants
+        without an equivalent model keep the configured robot (the paper plant's model is that
+        robot; the MuJoCo plant has none), so the key changes the wheeled plant's runs only.
     """
 
     start: tuple[float, float, float] = (0.0, 0.0, 0.0)
@@ -118,6 +129,7 @@ class ExperimentConfig:
     shaping_rate: float = math.inf
     shaping_jerk: float = math.inf
     anti_windup: bool = True
+    controller_model: str = "equivalent"
 
     @property
     def shaped(self) -> bool:
@@ -134,12 +146,17 @@ class Config:
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     experiment: ExperimentConfig = field(default_factory=ExperimentConfig)
 
-    def make_controller(self) -> _core.Controller:
-        """A :class:`~mecanum_adrc.Controller` with this configuration."""
+    def make_controller(self, plant: Any = None) -> _core.Controller:
+        """A :class:`~mecanum_adrc.Controller` with this configuration; with
+        ``experiment.controller_model == "equivalent"`` and a ``plant`` that has an equivalent
+        model (``plant.equivalent_robot()``, the wheeled plant), its nominal Robot is that
+        model instead of ``robot``."""
         c = self.controller
-        return _core.Controller(
-            self.robot, self.gains, c.dt, observer=c.observer, rejection=c.rejection
-        )
+        robot = self.robot
+        equivalent = getattr(plant, "equivalent_robot", None)
+        if self.experiment.controller_model == "equivalent" and callable(equivalent):
+            robot = equivalent()
+        return _core.Controller(robot, self.gains, c.dt, observer=c.observer, rejection=c.rejection)
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data (floats, lists, strings), the TOML document's content."""
@@ -225,7 +242,11 @@ def _experiment(sec: dict[str, Any]) -> ExperimentConfig:
     for key in ("shaping_rate", "shaping_jerk"):  # inf: no shaping
         if key in sec:
             kw[key] = _validate.real(sec[key], f"experiment.{key}")
-    for key, choices in (("plant", PLANTS), ("sensors", SENSORS)):
+    for key, choices in (
+        ("plant", PLANTS),
+        ("sensors", SENSORS),
+        ("controller_model", CONTROLLER_MODELS),
+    ):
         if key in sec:
             kw[key] = _validate.option(sec[key], f"experiment.{key}", choices)
     if "anti_windup" in sec:
@@ -242,7 +263,7 @@ def validate_experiment(exp: ExperimentConfig) -> None:
     wrong types, :class:`InvalidParameterError` for one that cannot run."""
     _validate.instance(exp, "experiment", ExperimentConfig, "an ExperimentConfig")
     # the types first, then the values
-    for key in ("plant", "sensors"):
+    for key in ("plant", "sensors", "controller_model"):
         _validate.instance(getattr(exp, key), key, str, "a str")
     _profiles(exp.profiles, "profiles")
     for key in ("duration", "settle", "accel_fraction", "shaping_rate", "shaping_jerk"):
@@ -251,6 +272,7 @@ def validate_experiment(exp: ExperimentConfig) -> None:
         _tuple3(getattr(exp, key), key)
     _validate.option(exp.plant, "plant", PLANTS)
     _validate.option(exp.sensors, "sensors", SENSORS)
+    _validate.option(exp.controller_model, "controller_model", CONTROLLER_MODELS)
     for key in ("shaping_rate", "shaping_jerk"):
         v = getattr(exp, key)
         if not v > 0:

@@ -170,13 +170,13 @@ def run_comparison(config: Config | None = None, **plant_options: Any) -> Compar
     _validate.instance(cfg, "config", Config, "a Config")
     exp = cfg.experiment
     validate_experiment(exp)
-    controllers = {"": cfg.make_controller()}
+    _check_memory(cfg, 2 if exp.shaped else 1)
+    plant = make_plant(exp.plant, cfg, **plant_options)
+    controllers = {"": cfg.make_controller(plant)}
     if exp.shaped:
-        shaped = cfg.make_controller()
+        shaped = cfg.make_controller(plant)
         shaped.set_shaping(exp.shaping_rate, exp.shaping_jerk)
         controllers["_shaped"] = shaped
-    _check_memory(cfg, len(controllers))
-    plant = make_plant(exp.plant, cfg, **plant_options)
     scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
     runs: dict[str, ProfileRun] = {}
     for suffix, controller in controllers.items():

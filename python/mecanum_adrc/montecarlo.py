@@ -225,8 +225,8 @@ def monte_carlo(
     if exp.plant in PYTHON_PLANTS:
         return _python_monte_carlo(cfg, profile, trials, seed, threads, rnd, progress)
     _, ref = make_reference(profile, cfg)
-    controller = cfg.make_controller()
-    plant = make_plant(exp.plant, cfg)
+    plant = make_plant(exp.plant, cfg)  # nominal: the trials draw their truth around it
+    controller = cfg.make_controller(plant)
     scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
     if chunk is None:
         chunk = trials if progress is None else max(1, math.ceil(trials / 50))

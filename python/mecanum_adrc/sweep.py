@@ -107,8 +107,8 @@ def run_chunk(task: Mapping[str, Any]) -> dict[str, np.ndarray]:
     cfg, profile, rnd = apply_point(base, task["point"])
     exp = cfg.experiment
     _, ref = make_reference(profile, cfg)
-    controller = cfg.make_controller()
     plant = make_plant(exp.plant, cfg)
+    controller = cfg.make_controller(plant)
     scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
     res = _core.monte_carlo_trials(
         controller,

@@ -48,7 +48,7 @@ pub use num::sign;
 pub use plant::{
     AnyPlant, Contact, Disturbance, EquivalentModel, Integrator, Motor, MotorDatasheet,
     Multipliers, Noisy, PaperPlant, PaperPlantConfig, Plant, PoseSource, SensorState, Sensors,
-    WheelGeometry, WheelSignals, WheeledPlant, WheeledPlantConfig,
+    WheelGeometry, WheelSignals, WheeledIntegrator, WheeledPlant, WheeledPlantConfig,
 };
 pub use rng::{Rng, SplitMix64};
 pub use sim::{

@@ -795,18 +795,27 @@ fn bad_parameters_are_rejected_with_their_name() {
             },
             "efficiency",
         ),
-        // A stiff contact (v_eps = 0.1 mm/s) needs far more than 10 sub-steps.
+        // A stiff contact (v_eps = 0.1 mm/s) needs far more than 10 RK4 sub-steps (the
+        // linearly implicit default has no such limit).
         (
             WheeledPlantConfig {
                 contact: Contact {
                     slip_velocity: 1e-4,
                     ..base.contact
                 },
-                ..base
+                ..WheeledPlantConfig::rk4()
             },
             "substeps",
         ),
     ];
+    let stiff = WheeledPlantConfig {
+        contact: Contact {
+            slip_velocity: 1e-4,
+            ..base.contact
+        },
+        ..base
+    };
+    assert!(WheeledPlant::new(&robot, stiff, DT).is_ok());
     for (cfg, expected) in cases {
         assert_eq!(name(cfg, DT), expected);
     }
@@ -863,6 +872,7 @@ fn advance_and_measure_do_not_allocate() {
         (PoseSource::Odometry, legacy()),
         (PoseSource::OdometryImu, legacy()),
         (PoseSource::OdometryImu, WheeledPlantConfig::default()),
+        (PoseSource::Tracker, WheeledPlantConfig::rk4()),
     ] {
         let cfg = WheeledPlantConfig {
             sensors: Sensors {
@@ -891,7 +901,12 @@ fn advance_and_measure_do_not_allocate() {
             sum += p.wheel_signals().map_or(0.0, |s| s.current[0]);
             p.advance_voltages(&[1.0, -1.0, 0.5, 0.0]);
         }
-        assert_eq!(allocations() - before, 0, "{source:?}");
+        assert_eq!(
+            allocations() - before,
+            0,
+            "{source:?} {:?}",
+            base.integrator
+        );
         assert!(sum.is_finite());
     }
 }
@@ -902,16 +917,28 @@ fn advance_and_measure_do_not_allocate() {
 #[ignore]
 fn cost_of_advance() {
     let robot = Robot::paper();
-    for (name, substeps, base) in [
-        ("first model", 10, legacy()),
-        ("first model", 20, legacy()),
+    use adrc_core::WheeledIntegrator::{Rk4, Rosenbrock};
+    for (name, integrator, substeps, base) in [
+        ("first model", Rk4, 10, legacy()),
+        ("first model", Rk4, 20, legacy()),
         (
             "default (rolling, ripple)",
+            Rk4,
             10,
             WheeledPlantConfig::default(),
         ),
+        (
+            "default (rolling, ripple)",
+            Rosenbrock,
+            1,
+            WheeledPlantConfig::default(),
+        ),
     ] {
-        let cfg = WheeledPlantConfig { substeps, ..base };
+        let cfg = WheeledPlantConfig {
+            integrator,
+            substeps,
+            ..base
+        };
         let mut p = WheeledPlant::new(&robot, cfg, DT).unwrap();
         let mut c = Controller::new(robot, Gains::paper(), ControllerOptions::default()).unwrap();
         c.reset(&Vector3::zeros(), &Vector3::zeros());
@@ -929,7 +956,8 @@ fn cost_of_advance() {
         }
         let el = t0.elapsed();
         println!(
-            "{name}: {n} control periods, {substeps} RK4 sub-steps: {el:?}, {:.2} us per period",
+            "{name}: {n} control periods, {substeps} {} sub-steps: {el:?}, {:.2} us per period",
+            integrator.name(),
             el.as_secs_f64() * 1e6 / n as f64
         );
         assert!(p.pose().iter().all(|x| x.is_finite()));

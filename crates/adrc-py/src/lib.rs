@@ -46,6 +46,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         adrc_core::WheeledPlantConfig::DEFAULT_SUBSTEPS,
     )?;
     m.add(
+        "DEFAULT_WHEELED_RK4_SUBSTEPS",
+        adrc_core::WheeledIntegrator::RK4_SUBSTEPS,
+    )?;
+    m.add(
         "DEFAULT_BATTERY_VOLTAGE",
         adrc_core::WheeledPlantConfig::DEFAULT_BATTERY_VOLTAGE,
     )?;

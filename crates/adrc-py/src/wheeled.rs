@@ -1,8 +1,8 @@
 //! `Motor`, `Contact`, `Sensors`, `Multipliers` and the wheel-level `WheeledPlant`.
 
 use adrc_core::{
-    Contact, Motor, MotorDatasheet, Multipliers, Plant, PoseSource, Robot, Sensors, WheeledPlant,
-    WheeledPlantConfig,
+    Contact, Motor, MotorDatasheet, Multipliers, Plant, PoseSource, Robot, Sensors,
+    WheeledIntegrator, WheeledPlant, WheeledPlantConfig,
 };
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -662,10 +662,10 @@ plant_class!(PyWheeledPlant {
     #[pyo3(signature = (robot=None, *, dt=Real::of(adrc_core::ControllerOptions::DEFAULT_DT),
         motor=None, contact=None, sensors=None, multipliers=None,
         battery_voltage=None, friction_compensation=Flag::of(true), compensation_fraction=None,
-        substeps=None, seed=None),
+        integrator=None, substeps=None, seed=None),
         text_signature = "(robot=None, *, dt=0.001, motor=None, contact=None, sensors=None, \
         multipliers=None, battery_voltage=12.0, friction_compensation=True, \
-        compensation_fraction=0.5, substeps=10, seed=0)")]
+        compensation_fraction=0.5, integrator='rosenbrock', substeps=None, seed=0)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         robot: Option<Obj<PyRobot, n::robot>>,
@@ -677,11 +677,16 @@ plant_class!(PyWheeledPlant {
         battery_voltage: Option<Real<n::battery_voltage>>,
         friction_compensation: Flag<n::friction_compensation>,
         compensation_fraction: Option<Real<n::compensation_fraction>>,
+        integrator: Option<Text<n::integrator>>,
         substeps: Option<Count<n::substeps>>,
         seed: Option<Count<n::seed>>,
     ) -> PyResult<Self> {
         let robot = robot.map_or_else(Robot::paper, |r| r.0);
         let d = WheeledPlantConfig::default();
+        let integrator = match integrator {
+            Some(t) => core(t.0.parse::<WheeledIntegrator>())?,
+            None => d.integrator,
+        };
         let config = WheeledPlantConfig {
             motor: motor.map_or(d.motor, |m| m.0),
             contact: contact.map_or(d.contact, |c| c.0),
@@ -690,7 +695,10 @@ plant_class!(PyWheeledPlant {
             battery_voltage: battery_voltage.map_or(d.battery_voltage, |v| v.0),
             friction_compensation: friction_compensation.0,
             compensation_fraction: compensation_fraction.map_or(d.compensation_fraction, |v| v.0),
-            substeps: substeps.map_or(d.substeps, |s| usize::try_from(s.0).unwrap_or(usize::MAX)),
+            integrator,
+            substeps: substeps.map_or(integrator.default_substeps(), |s| {
+                usize::try_from(s.0).unwrap_or(usize::MAX)
+            }),
             seed: seed.map_or(d.seed, |s| s.0),
         };
         let inner = core(WheeledPlant::new(&robot, config, dt.0))?;
@@ -747,15 +755,28 @@ plant_class!(PyWheeledPlant {
     fn friction_compensation(&self) -> bool {
         self.inner.config().friction_compensation
     }
-    /// RK4 sub-steps per control period.
+    /// The compensated fraction f_c of the nominal motor friction.
     #[getter]
     fn compensation_fraction(&self) -> f64 {
         self.inner.config().compensation_fraction
     }
-    /// RK4 sub-steps per control period.
+    /// The integrator: 'rosenbrock' (linearly implicit ROS2) or 'rk4'.
+    #[getter]
+    fn integrator(&self) -> &'static str {
+        self.inner.config().integrator.name()
+    }
+    /// Sub-steps per control period.
     #[getter]
     fn substeps(&self) -> usize {
         self.inner.config().substeps
+    }
+    /// The controller's nominal Robot from this plant's no-slip equivalent model, computed from
+    /// the nominal parameters (multipliers at 1): wheel_inertia = Iw + eta G^2 J_r + lag
+    /// (kg m^2), friction = the equivalent viscous friction; mass, geometry, Ip unchanged.
+    fn equivalent_robot(&self) -> PyResult<PyRobot> {
+        Ok(PyRobot {
+            inner: core(self.inner.equivalent_robot())?,
+        })
     }
     /// Seed of the measurement noise.
     #[getter]
@@ -855,9 +876,11 @@ plant_class!(PyWheeledPlant {
     fn __repr__(&self) -> String {
         let c = self.inner.config();
         format!(
-            "WheeledPlant(dt={}, battery_voltage={}, substeps={}, seed={}, source='{}')",
+            "WheeledPlant(dt={}, battery_voltage={}, integrator='{}', substeps={}, seed={}, \
+             source='{}')",
             self.inner.dt(),
             c.battery_voltage,
+            c.integrator.name(),
             c.substeps,
             c.seed,
             c.sensors.source.name()

@@ -215,6 +215,31 @@ impl Resistance {
         self.kinetic * (1.0 + self.excess / (1.0 + v * v * self.inv_vs2))
     }
 
+    /// The partial derivatives of `dR/dt` at `(r, v)`: `(d/dv, -d/dR)` =
+    /// `(sigma (1 - sgn(v) R / g + |v| R g' / g²), sigma |v| / g)` (1/s times N/(m/s), 1/s);
+    /// zeros when the law is off.
+    #[inline]
+    pub fn slopes(&self, r: f64, v: f64) -> (f64, f64) {
+        if self.kinetic == 0.0 {
+            return (0.0, 0.0);
+        }
+        let q = 1.0 + v * v * self.inv_vs2;
+        let g = self.kinetic * (1.0 + self.excess / q);
+        let dg = -2.0 * self.kinetic * self.excess * v * self.inv_vs2 / (q * q);
+        let a = v.abs();
+        let sgn = if v > 0.0 {
+            1.0
+        } else if v < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        (
+            self.sigma * (1.0 - sgn * r / g + a * r * dg / (g * g)),
+            self.sigma * a / g,
+        )
+    }
+
     /// `dR/dt` at resistance `r` (N) and speed `v` (m/s).
     #[inline]
     pub fn rate(&self, r: f64, v: f64) -> f64 {
@@ -349,6 +374,30 @@ mod tests {
             let stored = r * r / (2.0 * law.sigma);
             assert!(work - stored >= -1e-12, "t = {t_end}: {work} < {stored}");
         }
+    }
+
+    /// The slopes are the derivatives of the rate (central differences), away from v = 0.
+    #[test]
+    fn slopes_are_the_rate_derivatives() {
+        let law = Resistance::new(0.5, &Contact::default(), 1.0);
+        for (r, v) in [(0.3, 0.004), (-0.6, -0.02), (0.74, 0.001), (0.1, 0.3)] {
+            let (dv, lam) = law.slopes(r, v);
+            let (er, ev) = (1e-7, 1e-9);
+            let num_v = (law.rate(r, v + ev) - law.rate(r, v - ev)) / (2.0 * ev);
+            let num_r = (law.rate(r + er, v) - law.rate(r - er, v)) / (2.0 * er);
+            assert!(
+                (dv - num_v).abs() < 1e-5 * law.sigma,
+                "{r} {v}: {dv} {num_v}"
+            );
+            assert!(
+                (lam + num_r).abs() < 1e-6 * law.sigma,
+                "{r} {v}: {lam} {num_r}"
+            );
+        }
+        assert_eq!(
+            Resistance::new(0.0, &Contact::default(), 1.0).slopes(0.1, 0.2),
+            (0.0, 0.0)
+        );
     }
 
     #[test]

@@ -68,6 +68,58 @@ impl FromStr for Integrator {
     }
 }
 
+/// Integration scheme of the wheeled plant (`docs/plant.md`, 6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum WheeledIntegrator {
+    /// ROS2 (Verwer et al. 1999), a two-stage linearly implicit Rosenbrock method: order 2 for
+    /// any approximation of the Jacobian, L-stable with the exact one. The stiff contact,
+    /// motor-friction and rolling-resistance terms are linearized per wheel, so that one
+    /// sub-step per control period is stable; each stage solves a 3x3 system.
+    #[default]
+    Rosenbrock,
+    /// Classical RK4 with explicit sub-steps (the first formulation), limited by the stiffest
+    /// rate of the model (`MAX_STIFFNESS_STEP`).
+    Rk4,
+}
+
+impl WheeledIntegrator {
+    /// Default sub-steps per control period of the linearly implicit scheme: 1.
+    pub const ROSENBROCK_SUBSTEPS: usize = 1;
+    /// Default RK4 sub-steps per control period: 10 (0.1 ms at 1 kHz).
+    pub const RK4_SUBSTEPS: usize = 10;
+
+    /// The option's name: `"rosenbrock"` or `"rk4"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Rosenbrock => "rosenbrock",
+            Self::Rk4 => "rk4",
+        }
+    }
+
+    /// The default sub-steps per control period of this scheme.
+    pub fn default_substeps(self) -> usize {
+        match self {
+            Self::Rosenbrock => Self::ROSENBROCK_SUBSTEPS,
+            Self::Rk4 => Self::RK4_SUBSTEPS,
+        }
+    }
+}
+
+impl FromStr for WheeledIntegrator {
+    type Err = AdrcError;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "rosenbrock" => Ok(Self::Rosenbrock),
+            "rk4" => Ok(Self::Rk4),
+            _ => Err(AdrcError::UnknownOption {
+                name: "integrator",
+                expected: "'rosenbrock', 'rk4'",
+                got: s.to_owned(),
+            }),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

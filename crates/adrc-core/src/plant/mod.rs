@@ -20,7 +20,7 @@ use crate::error::{AdrcError, Result};
 
 pub use contact::{Contact, WheelGeometry};
 pub use disturbance::Disturbance;
-pub use integrator::Integrator;
+pub use integrator::{Integrator, WheeledIntegrator};
 pub use motor::{Motor, MotorDatasheet};
 pub use noisy::Noisy;
 pub use paper::{PaperPlant, PaperPlantConfig};

@@ -5,12 +5,16 @@
 //! State (14): world pose `(x, y, theta)`, world velocity `(x', y', theta')`, wheel angles
 //! `phi_i` and wheel rates `phi'_i`. Per control period the driver turns the world-frame
 //! generalized force into four voltages (allocation, inverse motor model, battery limit), which are
-//! held while RK4 integrates `substeps` sub-steps.
+//! held while the integrator (`WheeledIntegrator`: the linearly implicit ROS2 by default, or RK4)
+//! advances `substeps` sub-steps.
+
+use std::f64::consts::FRAC_1_SQRT_2;
 
 use nalgebra::Vector3;
 
 use super::contact::{Contact, Resistance, WheelGeometry};
-use super::motor::{Motor, MotorCoefficients};
+use super::integrator::WheeledIntegrator;
+use super::motor::{secant_slopes, Motor, MotorCoefficients};
 use super::sensors::{SensorState, Sensors};
 use super::{Plant, WheelSignals};
 use crate::error::{period, positive, within, AdrcError, Result};
@@ -115,7 +119,10 @@ pub struct WheeledPlantConfig {
     /// The fraction f_c in [0, 1] of the nominal motor friction the driver compensates when
     /// `friction_compensation` is on (`docs/plant.md`, 2.2).
     pub compensation_fraction: f64,
-    /// RK4 sub-steps per control period (>= 1).
+    /// Integration scheme (default: the linearly implicit ROS2).
+    pub integrator: WheeledIntegrator,
+    /// Sub-steps per control period (>= 1; default: the integrator's,
+    /// [`WheeledIntegrator::default_substeps`]).
     pub substeps: usize,
     /// Seed of the sensor noise.
     pub seed: u64,
@@ -124,14 +131,23 @@ pub struct WheeledPlantConfig {
 impl WheeledPlantConfig {
     /// Default battery: 12 V, the motors' rated voltage.
     pub const DEFAULT_BATTERY_VOLTAGE: f64 = 12.0;
-    /// Default sub-steps: 10 (0.1 ms at 1 kHz).
-    pub const DEFAULT_SUBSTEPS: usize = 10;
+    /// Default sub-steps: those of the default integrator (ROS2: 1).
+    pub const DEFAULT_SUBSTEPS: usize = WheeledIntegrator::ROSENBROCK_SUBSTEPS;
     /// Largest RK4 step times the stiffest rate of the model (RK4's real-axis limit is 2.785).
     pub const MAX_STIFFNESS_STEP: f64 = 2.5;
     /// Default compensated friction fraction: 0.5, the lowest true/nominal motor-friction ratio
     /// of the Monte-Carlo range (+-50 %): the driver never compensates more friction than the
     /// least-friction motor has (`docs/heading-loss.md`).
     pub const DEFAULT_COMPENSATION_FRACTION: f64 = 0.5;
+
+    /// The defaults with the first formulation's integrator: RK4 with 10 sub-steps.
+    pub fn rk4() -> Self {
+        Self {
+            integrator: WheeledIntegrator::Rk4,
+            substeps: WheeledIntegrator::RK4_SUBSTEPS,
+            ..Self::default()
+        }
+    }
 
     /// The compensated fraction in effect: `compensation_fraction`, or 0 with compensation off.
     pub fn compensation(&self) -> f64 {
@@ -153,6 +169,7 @@ impl Default for WheeledPlantConfig {
             battery_voltage: Self::DEFAULT_BATTERY_VOLTAGE,
             friction_compensation: true,
             compensation_fraction: Self::DEFAULT_COMPENSATION_FRACTION,
+            integrator: WheeledIntegrator::default(),
             substeps: Self::DEFAULT_SUBSTEPS,
             seed: 0,
         }
@@ -206,6 +223,91 @@ struct Aux {
     slip: [f64; 4],
 }
 
+/// The stiff forces of one wheel linearized at a state (for the linearly implicit step):
+/// traction `-kt` per unit slip `v_s`, free-roller force `-kn` per unit `v_n` and `-fn_r` per
+/// unit roller resistance state, motor and wheel-rolling damping `dw` at the wheel, and the
+/// resistance states' slopes `dR/dt = rho v - lam R` (linearized).
+#[derive(Debug, Clone, Copy, Default)]
+struct WheelLin {
+    /// Effective rolling radius r_i (m).
+    r: f64,
+    kt: f64,
+    kn: f64,
+    fn_r: f64,
+    rho_n: f64,
+    lam_n: f64,
+    dw: f64,
+    fw_r: f64,
+    rho_w: f64,
+    lam_w: f64,
+}
+
+/// `(I - gamma h W)` of the ROS2 step, eliminated onto the body twist: per wheel the wheel
+/// rate and the two resistance states, then a 3x3 system (`docs/plant.md`, 6).
+#[derive(Debug, Clone, Copy, Default)]
+struct Factor {
+    gh: f64,
+    cos: f64,
+    sin: f64,
+    /// Inverse of the symmetric 3x3 Schur complement.
+    s_inv: [[f64; 3]; 3],
+    aww_inv: [f64; 4],
+    c: [[f64; 3]; 4],
+    /// Wheel component of the free-roller direction, `s_i r_i / sqrt 2`.
+    gn_w: [f64; 4],
+    rn_gain: [f64; 4],
+    rn_back: [f64; 4],
+    rn_den: [f64; 4],
+    rw_gain: [f64; 4],
+    rw_back: [f64; 4],
+    rw_den: [f64; 4],
+}
+
+/// gamma of ROS2, `1 + 1 / sqrt 2`: L-stable.
+const ROS2_GAMMA: f64 = 1.0 + FRAC_1_SQRT_2;
+
+/// Generalized force directions (body twist) of the traction (along u_i) and of the free-roller
+/// force (along n_i) of each wheel: `(1, s, s px - py) / sqrt 2`, `(-s, 1, px + s py) / sqrt 2`.
+fn directions(g: &WheelGeometry) -> ([[f64; 3]; 4], [[f64; 3]; 4]) {
+    let mut gu = [[0.0; 3]; 4];
+    let mut gn = [[0.0; 3]; 4];
+    for i in 0..4 {
+        let (s, px, py) = (g.s[i], g.px[i], g.py[i]);
+        gu[i] = [
+            FRAC_1_SQRT_2,
+            s * FRAC_1_SQRT_2,
+            (s * px - py) * FRAC_1_SQRT_2,
+        ];
+        gn[i] = [
+            -s * FRAC_1_SQRT_2,
+            FRAC_1_SQRT_2,
+            (px + s * py) * FRAC_1_SQRT_2,
+        ];
+    }
+    (gu, gn)
+}
+
+/// Inverse of a symmetric positive definite 3x3 matrix (adjugate over determinant).
+fn inverse3(a: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let c00 = a[1][1] * a[2][2] - a[1][2] * a[1][2];
+    let c01 = a[0][2] * a[1][2] - a[0][1] * a[2][2];
+    let c02 = a[0][1] * a[1][2] - a[0][2] * a[1][1];
+    let c11 = a[0][0] * a[2][2] - a[0][2] * a[0][2];
+    let c12 = a[0][1] * a[0][2] - a[0][0] * a[1][2];
+    let c22 = a[0][0] * a[1][1] - a[0][1] * a[0][1];
+    let inv_det = 1.0 / (a[0][0] * c00 + a[0][1] * c01 + a[0][2] * c02);
+    [
+        [c00 * inv_det, c01 * inv_det, c02 * inv_det],
+        [c01 * inv_det, c11 * inv_det, c12 * inv_det],
+        [c02 * inv_det, c12 * inv_det, c22 * inv_det],
+    ]
+}
+
+#[inline]
+fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
 /// Pose, velocity, wheel angles and rates (14), then the rolling resistances of the wheels
 /// (14..18) and of the rollers (18..22).
 type State = [f64; 22];
@@ -231,6 +333,9 @@ pub struct WheeledPlant {
     k: u64,
     h: f64,
     truth: Truth,
+    /// Force directions of traction and free rollers (`directions`).
+    gu: [[f64; 3]; 4],
+    gn: [[f64; 3]; 4],
     m_nom: Vector3<f64>,
     mu_nom: Vector3<f64>,
     x: State,
@@ -333,7 +438,10 @@ impl WheeledPlant {
         };
         let h = dt / config.substeps as f64;
         let rate = Self::stiffest_rate(robot, &truth);
-        if rate * h > WheeledPlantConfig::MAX_STIFFNESS_STEP {
+        // The linearly implicit scheme is L-stable: no step limit.
+        if config.integrator == WheeledIntegrator::Rk4
+            && rate * h > WheeledPlantConfig::MAX_STIFFNESS_STEP
+        {
             let need = (rate * dt / WheeledPlantConfig::MAX_STIFFNESS_STEP).ceil();
             return Err(AdrcError::OutOfRange {
                 name: "substeps",
@@ -345,15 +453,19 @@ impl WheeledPlant {
             });
         }
         let sensors = SensorState::new(config.sensors, dt, config.seed)?;
+        let geo = WheelGeometry::new(robot);
+        let (gu, gn) = directions(&geo);
         let mut plant = Self {
             robot: *robot,
             kin: Kinematics::new(robot),
-            geo: WheelGeometry::new(robot),
+            geo,
             config,
             dt,
             k: 0,
             h,
             truth,
+            gu,
+            gn,
             m_nom: robot.inertia(),
             mu_nom: robot.friction(),
             x: [0.0; 22],
@@ -393,6 +505,18 @@ impl WheeledPlant {
     /// slip speed.
     #[inline]
     fn deriv(&self, x: &State, v: &[f64; 4]) -> (State, Aux) {
+        let mut lin = [WheelLin::default(); 4];
+        self.eval::<false>(x, v, &mut lin)
+    }
+
+    /// [`Self::deriv`]; with `LIN` also the per-wheel linearization of the stiff forces.
+    #[inline]
+    fn eval<const LIN: bool>(
+        &self,
+        x: &State,
+        v: &[f64; 4],
+        lin: &mut [WheelLin; 4],
+    ) -> (State, Aux) {
         let t = &self.truth;
         let g = &self.geo;
         let (sn, cs) = x[2].sin_cos();
@@ -412,19 +536,53 @@ impl WheeledPlant {
             } else {
                 g.contact_velocity(i, vx, vy, w, phid)
             };
-            let ft = -t.traction * smooth_sign(st * t.inv_v_eps);
-            let (tw, cur) = t.coefficients.wheel_torque(v[i], phid);
+            let ss = smooth_sign(st * t.inv_v_eps);
+            let ft = -t.traction * ss;
+            let (tw, cur, damping) = if LIN {
+                t.coefficients.wheel_torque_damping(v[i], phid)
+            } else {
+                let (tw, cur) = t.coefficients.wheel_torque(v[i], phid);
+                (tw, cur, 0.0)
+            };
             let (cx, cy, tw) = if t.rolling {
                 let (dw, fw) = t.wheel_rolling.force(x[14 + i], r * phid);
                 let (dn, fnr) = t.roller_rolling.force(x[18 + i], sl);
                 dx[14 + i] = dw;
                 dx[18 + i] = dn;
+                if LIN {
+                    let (rho_w, lam_w) = t.wheel_rolling.slopes(x[14 + i], r * phid);
+                    let (rho_n, lam_n) = t.roller_rolling.slopes(x[18 + i], sl);
+                    let (tau_w, tau_n) =
+                        (t.wheel_rolling.damping_time, t.roller_rolling.damping_time);
+                    lin[i] = WheelLin {
+                        kn: t.c_r + tau_n * rho_n,
+                        fn_r: 1.0 - tau_n * lam_n,
+                        rho_n,
+                        lam_n,
+                        dw: damping + r * r * tau_w * rho_w,
+                        fw_r: 1.0 - tau_w * lam_w,
+                        rho_w,
+                        lam_w,
+                        ..WheelLin::default()
+                    };
+                }
                 let (cx, cy) = g.force(i, ft, -t.c_r * sl - fnr);
                 (cx, cy, tw - r * fw)
             } else {
+                if LIN {
+                    lin[i] = WheelLin {
+                        kn: t.c_r,
+                        dw: damping,
+                        ..WheelLin::default()
+                    };
+                }
                 let (cx, cy) = g.force(i, ft, -t.c_r * sl);
                 (cx, cy, tw)
             };
+            if LIN {
+                lin[i].r = r;
+                lin[i].kt = t.traction * t.inv_v_eps * (1.0 - ss) * (1.0 + ss);
+            }
             dx[6 + i] = phid;
             dx[10 + i] = (tw - r * cx) * t.inv_iw;
             fx += cx;
@@ -440,6 +598,182 @@ impl WheeledPlant {
         dx[4] = (sn * fx + cs * fy) * t.inv_m;
         dx[5] = mz * t.inv_ip;
         (dx, aux)
+    }
+
+    /// The armature currents and slip speeds at `x` under `v` (what [`Self::deriv`] reports,
+    /// without the forces).
+    fn signals_at(&self, x: &State, v: &[f64; 4]) -> Aux {
+        let t = &self.truth;
+        let g = &self.geo;
+        let (sn, cs) = x[2].sin_cos();
+        let (vx, vy, w) = (cs * x[3] + sn * x[4], -sn * x[3] + cs * x[4], x[5]);
+        let mut aux = Aux::default();
+        for i in 0..4 {
+            let phid = x[10 + i];
+            aux.slip[i] = if t.ripple != 0.0 {
+                let r = g.r * (1.0 + t.ripple * (t.rollers * x[6 + i]).cos());
+                g.contact_velocity_rim(i, vx, vy, w, r * phid).0
+            } else {
+                g.contact_velocity(i, vx, vy, w, phid).0
+            };
+            aux.current[i] = t.coefficients.wheel_torque_current(v[i], phid);
+        }
+        aux
+    }
+
+    /// `(I - gamma h W)` at the linearization `lin` and heading `theta`, eliminated
+    /// ([`Factor`]). The coefficients that a negative Stribeck slope could make negative are
+    /// clipped at 0 so that the system stays positive definite (ROS2 keeps its order for any W).
+    // Per-wheel and per-axis index arithmetic over several arrays at once.
+    #[allow(clippy::needless_range_loop)]
+    fn factor(&self, theta: f64, lin: &[WheelLin; 4], gh: f64) -> Factor {
+        let t = &self.truth;
+        let (sin, cos) = theta.sin_cos();
+        let mut f = Factor {
+            gh,
+            cos,
+            sin,
+            ..Factor::default()
+        };
+        let mut a = [[0.0; 3]; 3];
+        a[0][0] = t.m;
+        a[1][1] = t.m;
+        a[2][2] = t.ip;
+        let mut down = [[0.0; 3]; 3];
+        for i in 0..4 {
+            let l = &lin[i];
+            let rw = l.r * FRAC_1_SQRT_2;
+            let (gu, gn) = (&self.gu[i], &self.gn[i]);
+            f.gn_w[i] = self.geo.s[i] * rw;
+            let mut kn = l.kn;
+            let mut dw = l.dw;
+            if t.rolling {
+                f.rn_den[i] = 1.0 / (1.0 + gh * l.lam_n);
+                f.rw_den[i] = 1.0 / (1.0 + gh * l.lam_w);
+                kn += gh * l.fn_r * l.rho_n * f.rn_den[i];
+                dw += gh * l.r * l.r * l.fw_r * l.rho_w * f.rw_den[i];
+                f.rn_gain[i] = gh * l.fn_r * f.rn_den[i];
+                f.rn_back[i] = gh * l.rho_n;
+                f.rw_gain[i] = gh * l.r * l.fw_r * f.rw_den[i];
+                f.rw_back[i] = gh * l.rho_w * l.r;
+            }
+            let (kt, kn, dw) = (gh * l.kt, gh * kn.max(0.0), gh * dw.max(0.0));
+            let aww = t.iw + dw + (kt + kn) * rw * rw;
+            f.aww_inv[i] = 1.0 / aww;
+            let (cu, cn) = (-kt * rw, kn * f.gn_w[i]);
+            for j in 0..3 {
+                f.c[i][j] = cu * gu[j] + cn * gn[j];
+            }
+            for j in 0..3 {
+                for k in j..3 {
+                    a[j][k] += kt * gu[j] * gu[k] + kn * gn[j] * gn[k];
+                    down[j][k] += f.c[i][j] * f.c[i][k] * f.aww_inv[i];
+                }
+            }
+        }
+        for j in 0..3 {
+            for k in j..3 {
+                a[j][k] -= down[j][k];
+                a[k][j] = a[j][k];
+            }
+        }
+        f.s_inv = inverse3(&a);
+        f
+    }
+
+    /// Solves `(I - gamma h W) k = b` for the 22 states ([`Self::factor`]).
+    // Per-wheel and per-axis index arithmetic over several arrays at once.
+    #[allow(clippy::needless_range_loop)]
+    fn solve(&self, f: &Factor, b: &State) -> State {
+        let t = &self.truth;
+        let (c, s) = (f.cos, f.sin);
+        // Mass times the body-frame right-hand side.
+        let mut rb = [
+            t.m * (c * b[3] + s * b[4]),
+            t.m * (-s * b[3] + c * b[4]),
+            t.ip * b[5],
+        ];
+        let mut rw = [0.0; 4];
+        for i in 0..4 {
+            rw[i] = t.iw * b[10 + i];
+            if t.rolling {
+                let en = f.rn_gain[i] * b[18 + i];
+                for j in 0..3 {
+                    rb[j] -= en * self.gn[i][j];
+                }
+                rw[i] -= en * f.gn_w[i] + f.rw_gain[i] * b[14 + i];
+            }
+        }
+        let mut rs = rb;
+        for i in 0..4 {
+            let q = rw[i] * f.aww_inv[i];
+            for j in 0..3 {
+                rs[j] -= f.c[i][j] * q;
+            }
+        }
+        let nu = [
+            dot3(&f.s_inv[0], &rs),
+            dot3(&f.s_inv[1], &rs),
+            dot3(&f.s_inv[2], &rs),
+        ];
+        let mut k = [0.0; 22];
+        k[3] = c * nu[0] - s * nu[1];
+        k[4] = s * nu[0] + c * nu[1];
+        k[5] = nu[2];
+        for j in 0..3 {
+            k[j] = b[j] + f.gh * k[3 + j];
+        }
+        for i in 0..4 {
+            let kw = (rw[i] - dot3(&f.c[i], &nu)) * f.aww_inv[i];
+            k[10 + i] = kw;
+            k[6 + i] = b[6 + i] + f.gh * kw;
+            if t.rolling {
+                let sl = dot3(&self.gn[i], &nu) + f.gn_w[i] * kw;
+                k[18 + i] = (b[18 + i] + f.rn_back[i] * sl) * f.rn_den[i];
+                k[14 + i] = (b[14 + i] + f.rw_back[i] * kw) * f.rw_den[i];
+            }
+        }
+        k
+    }
+
+    /// One ROS2 step of length `h` (Verwer et al. 1999): `(I - gamma h W) k1 = f(x)`, `(I -
+    /// gamma h W) k2 = f(x + h k1) - 2 k1`, `x + h (3 k1 + k2) / 2`; W linearized at x. Returns
+    /// the new state and the signals at x.
+    // Per-wheel and per-axis index arithmetic over several arrays at once.
+    #[allow(clippy::needless_range_loop)]
+    fn ros2_step(&self, x: &State, v: &[f64; 4], h: f64) -> (State, Aux) {
+        let mut lin = [WheelLin::default(); 4];
+        let (f1, a) = self.eval::<true>(x, v, &mut lin);
+        let gh = ROS2_GAMMA * h;
+        let fac = self.factor(x[2], &lin, gh);
+        // The two tanh laws (traction, motor Coulomb friction) saturate within a few mm/s: a
+        // tangent taken at rest would brake a wheel that breaks away within the step. Their
+        // slopes in W are the secants over the step that the tangent W predicts.
+        let k0 = self.solve(&fac, &f1);
+        let (sn, cs) = x[2].sin_cos();
+        let nu = [cs * k0[3] + sn * k0[4], -sn * k0[3] + cs * k0[4], k0[5]];
+        let t = &self.truth;
+        for i in 0..4 {
+            let l = &mut lin[i];
+            let (w0, w1) = (x[10 + i], x[10 + i] + h * k0[10 + i]);
+            let (tan_c, sec_c) = t.coefficients.coulomb_slopes(w0, w1);
+            l.dw += sec_c - tan_c;
+            let st1 = a.slip[i] + h * (dot3(&self.gu[i], &nu) - l.r * FRAC_1_SQRT_2 * k0[10 + i]);
+            let (_, sec_t) = secant_slopes(t.traction, t.inv_v_eps, a.slip[i], st1);
+            l.kt = sec_t;
+        }
+        let fac = self.factor(x[2], &lin, gh);
+        let k1 = self.solve(&fac, &f1);
+        let (mut b2, _) = self.deriv(&axpy(x, h, &k1), v);
+        for (b, k) in b2.iter_mut().zip(k1.iter()) {
+            *b -= 2.0 * k;
+        }
+        let k2 = self.solve(&fac, &b2);
+        let mut out = *x;
+        for s in 0..22 {
+            out[s] += h * (1.5 * k1[s] + 0.5 * k2[s]);
+        }
+        (out, a)
     }
 
     /// The driver: allocation at the measured heading, inverse motor model at the measured wheel
@@ -478,25 +812,40 @@ impl WheeledPlant {
         let mut x = self.x;
         let mut cur = [0.0; 4];
         let mut slip = [0.0; 4];
-        for j in 0..n {
-            let (k1, a) = self.deriv(&x, v);
+        let mut add = |j: usize, a: &Aux| {
             let wgt = if j == 0 { 0.5 } else { 1.0 };
             for i in 0..4 {
                 cur[i] += wgt * a.current[i];
                 slip[i] += wgt * a.slip[i];
             }
-            let (k2, _) = self.deriv(&axpy(&x, 0.5 * h, &k1), v);
-            let (k3, _) = self.deriv(&axpy(&x, 0.5 * h, &k2), v);
-            let (k4, _) = self.deriv(&axpy(&x, h, &k3), v);
-            for s in 0..22 {
-                x[s] += h / 6.0 * (k1[s] + 2.0 * k2[s] + 2.0 * k3[s] + k4[s]);
+        };
+        let end = match self.config.integrator {
+            WheeledIntegrator::Rk4 => {
+                for j in 0..n {
+                    let (k1, a) = self.deriv(&x, v);
+                    add(j, &a);
+                    let (k2, _) = self.deriv(&axpy(&x, 0.5 * h, &k1), v);
+                    let (k3, _) = self.deriv(&axpy(&x, 0.5 * h, &k2), v);
+                    let (k4, _) = self.deriv(&axpy(&x, h, &k3), v);
+                    for s in 0..22 {
+                        x[s] += h / 6.0 * (k1[s] + 2.0 * k2[s] + 2.0 * k3[s] + k4[s]);
+                    }
+                }
+                self.deriv(&x, v).1
             }
-        }
-        let (_, a) = self.deriv(&x, v);
+            WheeledIntegrator::Rosenbrock => {
+                for j in 0..n {
+                    let (next, a) = self.ros2_step(&x, v, h);
+                    add(j, &a);
+                    x = next;
+                }
+                self.signals_at(&x, v)
+            }
+        };
         let nf = n as f64;
         for i in 0..4 {
-            cur[i] = (cur[i] + 0.5 * a.current[i]) / nf;
-            slip[i] = (slip[i] + 0.5 * a.slip[i]) / nf;
+            cur[i] = (cur[i] + 0.5 * end.current[i]) / nf;
+            slip[i] = (slip[i] + 0.5 * end.slip[i]) / nf;
         }
         self.x = x;
         self.signals = WheelSignals {
@@ -565,6 +914,32 @@ impl WheeledPlant {
     /// traction forces lie along the 45-degree roller axes (m/s²).
     pub fn slip_acceleration(&self) -> f64 {
         4.0 * self.truth.traction / (self.truth.m * std::f64::consts::SQRT_2)
+    }
+
+    /// The controller's nominal model built from this plant's no-slip equivalent (`docs/plant.md`
+    /// 5.1), computed from the NOMINAL parameters (the multipliers set to 1, whatever this
+    /// plant's are, so that a randomized trial never hands its truth to the controller): the
+    /// robot's mass, geometry and yaw inertia, `wheel_inertia = Iw + eta G² J_r + lag` and the
+    /// equivalent viscous friction. Its `inertia()` is the equivalent M.
+    ///
+    /// # Errors
+    /// Only if the nominal plant cannot be built (it can whenever this one could).
+    pub fn equivalent_robot(&self) -> Result<Robot> {
+        let nominal = WheeledPlantConfig {
+            multipliers: Multipliers::default(),
+            ..self.config
+        };
+        let eq = Self::new(&self.robot, nominal, self.dt)?.equivalent_model();
+        let r = &self.robot;
+        Robot::new(
+            r.mass(),
+            r.wheel_radius(),
+            r.d1(),
+            r.d2(),
+            r.platform_inertia(),
+            eq.wheel_inertia + eq.lag_inertia,
+            eq.friction.into(),
+        )
     }
 
     /// The no-slip equivalent of eq. 9 (`docs/plant.md`, 5), at theta = 0 (body = world axes).
