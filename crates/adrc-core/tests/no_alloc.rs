@@ -5,7 +5,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use adrc_core::{
     Controller, ControllerOptions, Disturbance, Gains, Integrator, ObserverKind, PaperPlant,
-    PaperPlantConfig, Plant, Robot, Uncertainty,
+    PaperPlantConfig, Plant, Robot, Uncertainty, WheeledPlant, WheeledPlantConfig,
 };
 use nalgebra::Vector3;
 
@@ -80,5 +80,34 @@ fn controller_and_plant_steps_do_not_allocate() {
                 assert!(sum.is_finite());
             }
         }
+    }
+    wheeled_plant_steps_do_not_allocate();
+}
+
+/// The wheeled plant on both integrators (the default ROS2 and RK4), driven by the controller,
+/// with the disturbance and wheel signals read every period (`tests/wheeled.rs` covers the
+/// pose sources and the delay line). Called from the test above: the counter is global, so the
+/// two must not run at the same time.
+fn wheeled_plant_steps_do_not_allocate() {
+    let robot = Robot::paper();
+    for cfg in [WheeledPlantConfig::default(), WheeledPlantConfig::rk4()] {
+        let mut c = Controller::new(robot, Gains::paper(), ControllerOptions::default()).unwrap();
+        let mut p = WheeledPlant::new(&robot, cfg, 1e-3).unwrap();
+        let (target, z) = (Vector3::new(-0.2, 0.2, 0.1), Vector3::zeros());
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let mut sum = 0.0;
+        for _ in 0..2_000 {
+            let tau = c.step(&p.measure(), &target, &z, &z);
+            sum += p.lumped_disturbance(&tau)[0];
+            let applied = p.advance(&tau);
+            if applied != tau {
+                c.set_applied_force(&applied);
+            }
+            sum += p.wheel_signals().map_or(0.0, |w| w.current[0] + w.slip[1]);
+            p.advance_voltages(&[2.0, -1.0, 0.5, 0.0]);
+        }
+        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        assert_eq!(after - before, 0, "{:?}", cfg.integrator);
+        assert!(sum.is_finite());
     }
 }

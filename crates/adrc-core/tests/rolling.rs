@@ -4,7 +4,9 @@
 
 use std::f64::consts::TAU;
 
-use adrc_core::{Contact, Motor, Plant, Robot, Sensors, WheeledPlant, WheeledPlantConfig};
+use adrc_core::{
+    Contact, Motor, Plant, Robot, Sensors, WheeledIntegrator, WheeledPlant, WheeledPlantConfig,
+};
 use nalgebra::Vector3;
 
 const DT: f64 = 1e-3;
@@ -18,11 +20,16 @@ fn frictionless() -> Motor {
     }
 }
 
-fn plant(contact: Contact, motor: Motor) -> WheeledPlant {
+/// The physics tests run on both integrators: the default (ROS2) and the first formulation.
+const SCHEMES: [WheeledIntegrator; 2] = [WheeledIntegrator::Rosenbrock, WheeledIntegrator::Rk4];
+
+fn plant_with(scheme: WheeledIntegrator, contact: Contact, motor: Motor) -> WheeledPlant {
     let cfg = WheeledPlantConfig {
         motor,
         contact,
         sensors: Sensors::ideal(),
+        integrator: scheme,
+        substeps: scheme.default_substeps(),
         ..WheeledPlantConfig::default()
     };
     WheeledPlant::new(&Robot::paper(), cfg, DT).unwrap()
@@ -46,12 +53,18 @@ fn coast(p: &mut WheeledPlant, tol: f64, max: usize) -> Option<usize> {
 /// the breakaway b F_c; without it the robot keeps rolling.
 #[test]
 fn coasting_stops_within_the_rolling_resistance_time() {
+    for scheme in SCHEMES {
+        coasting_stops_within_the_rolling_resistance_time_on(scheme);
+    }
+}
+
+fn coasting_stops_within_the_rolling_resistance_time_on(scheme: WheeledIntegrator) {
     let c = Contact {
         ripple: 0.0,
         ..Contact::default()
     };
     let v0 = 0.05;
-    let mut p = plant(c, frictionless());
+    let mut p = plant_with(scheme, c, frictionless());
     let m_eq = p.equivalent_model().inertia[0];
     let fc = c.rolling_resistance * load(&c);
     let t_max = m_eq * v0 / (4.0 * fc);
@@ -72,7 +85,7 @@ fn coasting_stops_within_the_rolling_resistance_time() {
     }
     assert!(p.velocity()[0].abs() < 1e-3 * v0, "{}", p.velocity()[0]);
 
-    let mut free = plant(Contact::ideal_rollers(), frictionless());
+    let mut free = plant_with(scheme, Contact::ideal_rollers(), frictionless());
     free.reset(&Vector3::zeros(), &Vector3::new(v0, 0.0, 0.0));
     assert_eq!(
         coast(&mut free, 0.9 * v0, (2.0 * t_max / DT) as usize),
@@ -85,8 +98,14 @@ fn coasting_stops_within_the_rolling_resistance_time() {
 /// regularization tail: a fraction of a second.
 #[test]
 fn default_plant_coasts_to_rest_in_a_fraction_of_a_second() {
+    for scheme in SCHEMES {
+        default_plant_coasts_to_rest_in_a_fraction_of_a_second_on(scheme);
+    }
+}
+
+fn default_plant_coasts_to_rest_in_a_fraction_of_a_second_on(scheme: WheeledIntegrator) {
     let c = Contact::default();
-    let mut p = plant(c, Motor::default());
+    let mut p = plant_with(scheme, c, Motor::default());
     let m = Motor::default();
     let r = Robot::paper().wheel_radius();
     let fm = (1.0 - WheeledPlantConfig::DEFAULT_COMPENSATION_FRACTION)
@@ -106,6 +125,12 @@ fn default_plant_coasts_to_rest_in_a_fraction_of_a_second() {
 /// and stops, even above the kinetic F_c; above `b F_c` the robot drives off.
 #[test]
 fn breakaway_below_creeps_and_stops_above_moves() {
+    for scheme in SCHEMES {
+        breakaway_below_creeps_and_stops_above_moves_on(scheme);
+    }
+}
+
+fn breakaway_below_creeps_and_stops_above_moves_on(scheme: WheeledIntegrator) {
     let c = Contact {
         ripple: 0.0,
         ..Contact::default()
@@ -120,7 +145,7 @@ fn breakaway_below_creeps_and_stops_above_moves() {
     for ratio in [0.5, 1.2] {
         let f = ratio * fc;
         let v = f * r / per_volt;
-        let mut p = plant(c, m);
+        let mut p = plant_with(scheme, c, m);
         // The creep is overdamped by the motors' back-EMF (the voltage is held): time constant
         // `4 c_emf / r² / (4 sigma (1 - F / (b F_c)))`, about 0.33 s / (1 - F / (b F_c));
         // 2.5 s / (1 - F / (b F_c)) leave e^-7.5.
@@ -140,7 +165,7 @@ fn breakaway_below_creeps_and_stops_above_moves() {
         assert!(x < 2e-3, "creeps a fraction of a mm, then stops");
     }
     let v = 2.0 * fs * r / per_volt;
-    let mut p = plant(c, m);
+    let mut p = plant_with(scheme, c, m);
     for _ in 0..1000 {
         p.advance_voltages(&[v; 4]);
     }
@@ -181,13 +206,19 @@ fn dft(x: &[f64], f: f64) -> f64 {
 /// roller passing frequency; without ripple that line is absent.
 #[test]
 fn ripple_frequency_is_rollers_times_wheel_rate() {
+    for scheme in SCHEMES {
+        ripple_frequency_is_rollers_times_wheel_rate_on(scheme);
+    }
+}
+
+fn ripple_frequency_is_rollers_times_wheel_rate_on(scheme: WheeledIntegrator) {
     let c = Contact {
         rolling_resistance: 0.0,
         roller_resistance: 0.0,
         ..Contact::default()
     };
     let run = |contact: Contact| {
-        let mut p = plant(contact, Motor::default());
+        let mut p = plant_with(scheme, contact, Motor::default());
         for _ in 0..1000 {
             p.advance_voltages(&[6.0; 4]);
         }
