@@ -281,10 +281,11 @@ impl MotorCoefficients {
     }
 
     /// The Coulomb torque's slope `eta G tau_c d tanh(w / w_eps') / dw` (N m s/rad) as the
-    /// tangent at `w0` and as the secant from `w0` to `w1` (the tangent when they coincide).
+    /// tangent at `w0` and as the secant from `w0` to `w1` (the tangent when they coincide);
+    /// `s0` is `tanh(w0 / w_eps')`, the fourth value of [`Self::wheel_torque_damping`].
     #[inline]
-    pub fn coulomb_slopes(&self, w0: f64, w1: f64) -> (f64, f64) {
-        secant_slopes(self.coulomb, self.coulomb_gain, w0, w1)
+    pub fn coulomb_slopes(&self, w0: f64, s0: f64, w1: f64) -> (f64, f64) {
+        secant_slopes(self.coulomb, self.coulomb_gain, w0, s0, w1)
     }
 
     /// The armature current (A) of [`Self::wheel_torque`] alone.
@@ -293,25 +294,25 @@ impl MotorCoefficients {
         v * self.inv_r - self.emf * w
     }
 
-    /// [`Self::wheel_torque`] (the same arithmetic) and the speed damping at fixed voltage,
-    /// `-d torque / d w = eta G² (Kt Ke / R + b) + eta G² tau_c (1 - tanh²) / w_eps` (N m s/rad).
+    /// [`Self::wheel_torque`] (the same arithmetic), the speed damping at fixed voltage,
+    /// `-d torque / d w = eta G² (Kt Ke / R + b) + eta G² tau_c (1 - tanh²) / w_eps` (N m s/rad),
+    /// and the Coulomb law's `tanh` value.
     #[inline]
-    pub fn wheel_torque_damping(&self, v: f64, w: f64) -> (f64, f64, f64) {
+    pub fn wheel_torque_damping(&self, v: f64, w: f64) -> (f64, f64, f64, f64) {
         let i = v * self.inv_r - self.emf * w;
         let ss = smooth_sign(self.coulomb_gain * w);
         let t = self.kt * i - self.coulomb * ss - self.viscous * w;
         let d = self.kt * self.emf
             + self.coulomb * self.coulomb_gain * (1.0 - ss) * (1.0 + ss)
             + self.viscous;
-        (t, i, d)
+        (t, i, d, ss)
     }
 }
 
 /// `a tanh(g w)`: its slope in w as the tangent at `w0` and as the secant from `w0` to `w1`
-/// (the tangent where `g |w1 - w0| < 1e-6`).
+/// (the tangent where `g |w1 - w0| < 1e-6`), given `s0 = tanh(g w0)`.
 #[inline]
-pub fn secant_slopes(a: f64, g: f64, w0: f64, w1: f64) -> (f64, f64) {
-    let s0 = smooth_sign(g * w0);
+pub fn secant_slopes(a: f64, g: f64, w0: f64, s0: f64, w1: f64) -> (f64, f64) {
     let tangent = a * g * (1.0 - s0) * (1.0 + s0);
     let dw = w1 - w0;
     if (g * dw).abs() < 1e-6 {
@@ -379,7 +380,8 @@ mod tests {
     fn damping_is_the_torque_slope() {
         let c = Motor::default().coefficients();
         for (v, w) in [(12.0, 3.0), (-5.0, 0.01), (0.0, 0.0), (1.0, -0.03)] {
-            let (t, i, d) = c.wheel_torque_damping(v, w);
+            let (t, i, d, s0) = c.wheel_torque_damping(v, w);
+            assert_eq!(s0, smooth_sign(Motor::default().gear_ratio * w));
             assert_eq!((t, i), c.wheel_torque(v, w));
             let e = 1e-6;
             let slope = (c.wheel_torque(v, w + e).0 - c.wheel_torque(v, w - e).0) / (2.0 * e);

@@ -231,6 +231,9 @@ struct Aux {
 struct WheelLin {
     /// Effective rolling radius r_i (m).
     r: f64,
+    /// `tanh` of the traction and of the motor's Coulomb law at the state.
+    ss_t: f64,
+    ss_c: f64,
     kt: f64,
     kn: f64,
     fn_r: f64,
@@ -538,11 +541,11 @@ impl WheeledPlant {
             };
             let ss = smooth_sign(st * t.inv_v_eps);
             let ft = -t.traction * ss;
-            let (tw, cur, damping) = if LIN {
+            let (tw, cur, damping, ss_c) = if LIN {
                 t.coefficients.wheel_torque_damping(v[i], phid)
             } else {
                 let (tw, cur) = t.coefficients.wheel_torque(v[i], phid);
-                (tw, cur, 0.0)
+                (tw, cur, 0.0, 0.0)
             };
             let (cx, cy, tw) = if t.rolling {
                 let (dw, fw) = t.wheel_rolling.force(x[14 + i], r * phid);
@@ -581,6 +584,8 @@ impl WheeledPlant {
             };
             if LIN {
                 lin[i].r = r;
+                lin[i].ss_t = ss;
+                lin[i].ss_c = ss_c;
                 lin[i].kt = t.traction * t.inv_v_eps * (1.0 - ss) * (1.0 + ss);
             }
             dx[6 + i] = phid;
@@ -756,10 +761,10 @@ impl WheeledPlant {
         for i in 0..4 {
             let l = &mut lin[i];
             let (w0, w1) = (x[10 + i], x[10 + i] + h * k0[10 + i]);
-            let (tan_c, sec_c) = t.coefficients.coulomb_slopes(w0, w1);
+            let (tan_c, sec_c) = t.coefficients.coulomb_slopes(w0, l.ss_c, w1);
             l.dw += sec_c - tan_c;
             let st1 = a.slip[i] + h * (dot3(&self.gu[i], &nu) - l.r * FRAC_1_SQRT_2 * k0[10 + i]);
-            let (_, sec_t) = secant_slopes(t.traction, t.inv_v_eps, a.slip[i], st1);
+            let (_, sec_t) = secant_slopes(t.traction, t.inv_v_eps, a.slip[i], l.ss_t, st1);
             l.kt = sec_t;
         }
         let fac = self.factor(x[2], &lin, gh);
