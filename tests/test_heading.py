@@ -20,6 +20,9 @@ def test_no_heading_lost_in_100_default_trials():
     assert np.all(theta <= 0.01), float(theta.max())
     s = mc.summary()["failures"]
     assert s["count"] == 0.0 and s["bound_theta_error"] == FAILURE_BOUNDS["theta_error"]
+    # With the controller on the plant's equivalent model (the default, docs/plant.md 5.4) x
+    # meets the issue's 2 mm p95 RMSE; y does not (the rollers' rolling resistance; documented).
+    assert mc.summary()["rmse_x"]["p95"] <= 2e-3
 
 
 def test_failures_are_counted_not_hidden():

@@ -1035,3 +1035,47 @@ impl Plant for WheeledPlant {
         Some(self.signals)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The linearly implicit step's matrix is `I - gamma h J` in the velocity and resistance
+    /// directions (W leaves out only the pose and wheel-angle dependence): for a perturbation
+    /// `d` of those states, `solve((I - gamma h J) d) = d`, with `J d` from central differences
+    /// of the dynamics. Checked at a state where every stiff term is active (rolling
+    /// resistance, ripple, a yawing diagonal motion with slip).
+    #[test]
+    fn the_elimination_solves_the_linearized_step() {
+        let robot = Robot::paper();
+        let mut p = WheeledPlant::new(&robot, WheeledPlantConfig::default(), 1e-3).unwrap();
+        for _ in 0..300 {
+            p.advance(&Vector3::new(6.0, -4.0, 0.4));
+        }
+        let x = p.x;
+        let v = [3.0, -2.0, 1.0, 4.0];
+        let mut lin = [WheelLin::default(); 4];
+        let (f0, _) = p.eval::<true>(&x, &v, &mut lin);
+        assert!(lin.iter().all(|l| l.kn > 0.0 && l.dw > 0.0 && l.kt > 0.0));
+        assert!(f0.iter().all(|y| y.is_finite()));
+        let gh = ROS2_GAMMA * 1e-3;
+        let fac = p.factor(x[2], &lin, gh);
+        for j in (3..6).chain(10..22) {
+            let mut d = [0.0; 22];
+            d[j] = 1.0;
+            let eps = 1e-7;
+            let (fp, _) = p.deriv(&axpy(&x, eps, &d), &v);
+            let (fm, _) = p.deriv(&axpy(&x, -eps, &d), &v);
+            let mut b = d;
+            for s in 0..22 {
+                b[s] -= gh * (fp[s] - fm[s]) / (2.0 * eps);
+            }
+            let k = p.solve(&fac, &b);
+            let err = k
+                .iter()
+                .zip(d.iter())
+                .fold(0.0f64, |m, (a, e)| m.max((a - e).abs()));
+            assert!(err < 1e-5, "state {j}: {err} ({k:?})");
+        }
+    }
+}
