@@ -46,8 +46,20 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         adrc_core::WheeledPlantConfig::DEFAULT_SUBSTEPS,
     )?;
     m.add(
+        "DEFAULT_WHEELED_RK4_SUBSTEPS",
+        adrc_core::WheeledIntegrator::RK4_SUBSTEPS,
+    )?;
+    m.add(
         "DEFAULT_BATTERY_VOLTAGE",
         adrc_core::WheeledPlantConfig::DEFAULT_BATTERY_VOLTAGE,
+    )?;
+    m.add(
+        "DEFAULT_RANDOMIZATION_ROLLING",
+        adrc_core::Randomization::DEFAULT_ROLLING,
+    )?;
+    m.add(
+        "DEFAULT_RANDOMIZATION_RIPPLE",
+        adrc_core::Randomization::DEFAULT_RIPPLE,
     )?;
     m.add("DT_RANGE", adrc_core::error::DT_RANGE)?;
     m.add("MAX_SIGNAL", adrc_core::error::MAX_SIGNAL)?;
