@@ -108,7 +108,7 @@ fn wheeled_plant_steps_do_not_allocate() {
         let mut c = Controller::new(robot, Gains::paper(), ControllerOptions::default()).unwrap();
         let mut p = WheeledPlant::new(&robot, cfg, 1e-3).unwrap();
         let (target, z) = (Vector3::new(-0.2, 0.2, 0.1), Vector3::zeros());
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let before = allocations();
         let mut sum = 0.0;
         for _ in 0..2_000 {
             let tau = c.step(&p.measure(), &target, &z, &z);
@@ -120,7 +120,7 @@ fn wheeled_plant_steps_do_not_allocate() {
             sum += p.wheel_signals().map_or(0.0, |w| w.current[0] + w.slip[1]);
             p.advance_voltages(&[2.0, -1.0, 0.5, 0.0]);
         }
-        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        let after = allocations();
         assert_eq!(after - before, 0, "{:?}", cfg.integrator);
         assert!(sum.is_finite());
     }
