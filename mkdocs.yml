@@ -32,6 +32,7 @@ nav:
   - Guide:
       - The model: model.md
       - The experiment: experiment.md
+      - Tuning the gains: tuning.md
       - Wheel-level plant: plant.md
       - Motion profiles: profiles.md
       - Metrics: metrics.md

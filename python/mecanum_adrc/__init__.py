@@ -32,6 +32,7 @@ from ._core import (
     Sensors,
     WheeledPlant,
     __version__,
+    tuning_report,
 )
 from .exceptions import InvalidParameterError, InvalidTypeError, MecanumAdrcError, ShapeError
 from .simulation import PlantProtocol, SimulationResult, simulate
@@ -61,4 +62,5 @@ __all__ = [
     "WheeledPlant",
     "__version__",
     "simulate",
+    "tuning_report",
 ]

@@ -51,6 +51,14 @@ DEFAULT_WHEELED_SUBSTEPS: int
 """Default RK4 sub-steps per period of the wheeled plant."""
 DEFAULT_BATTERY_VOLTAGE: float
 """Default battery voltage of the wheeled plant (V)."""
+DEFAULT_TORQUE_LIMIT: float
+"""Default wheel-torque limit of :func:`tuning_report` (N m): the default motor's stall torque."""
+DEFAULT_TUNE_RATIO: float
+"""Default ``wo / wn`` of :func:`tuning_report`."""
+DEFAULT_TUNE_ZETA: float
+"""Default damping ratio of :func:`tuning_report`."""
+DEFAULT_NOISE_FRACTION: float
+"""Default noise budget of :func:`tuning_report`: force-noise std over the axis force limit."""
 DT_RANGE: tuple[float, float]
 """Accepted control periods (s), for every period everywhere."""
 MAX_SIGNAL: float
@@ -151,6 +159,22 @@ class Gains:
         cutoff: _PerAxis | None = None,
     ) -> Gains:
         """Gains with K1 = wn^2, K2 = 2 zeta wn (wn in rad/s; defaults 5 rad/s and 1)."""
+    @staticmethod
+    def tune(
+        robot: Robot | None = None,
+        dt: float = 0.001,
+        *,
+        noise: _PerAxis = 0.0,
+        latency: float = 0.0,
+        torque_limit: float = 1.5,
+        ratio: float = 5.0,
+        zeta: float = 1.0,
+        noise_fraction: float = 0.05,
+    ) -> Gains:
+        """The closed-form tuning (docs/tuning.md) from the period ``dt`` (s), the robot, the
+        measurement noise std (m, m, rad), the uncompensated latency (s) and the wheel-torque
+        limit (N m): ``wo = ratio wn``, C1 = 2 wo, C2 = wo^2, cut-off wo, C3 from the noise and
+        the force limit, K1 = wn^2, K2 = 2 zeta wn. The details: :func:`tuning_report`."""
     @property
     def c1(self) -> _F:
         """C1 (1/s)."""
@@ -606,6 +630,23 @@ def simulate(
     anti_windup: bool = True,
 ) -> dict[str, _F]:
     """Closed-loop run in Rust with the GIL released; use ``mecanum_adrc.simulate``."""
+
+def tuning_report(
+    robot: Robot | None = None,
+    dt: float = 0.001,
+    *,
+    noise: _PerAxis = 0.0,
+    latency: float = 0.0,
+    torque_limit: float = 1.5,
+    ratio: float = 5.0,
+    zeta: float = 1.0,
+    noise_fraction: float = 0.05,
+) -> dict[str, object]:
+    """The closed-form tuning (docs/tuning.md) with its derivation's quantities: ``gains``
+    (:class:`Gains`), ``wn`` and ``wo`` (rad/s, per axis), ``limit`` (per axis "discrete",
+    "latency" or "noise": the rule that set wn), ``force_limit`` (N, N, N m), ``tau_noise``
+    (predicted std of the force due to the noise, N, N, N m), ``linear`` and ``pid`` (keyword
+    arguments of :class:`LinearAdrc` and :class:`Pid` from the same wn and wo)."""
 
 def monte_carlo_trials(
     controller: Controller,

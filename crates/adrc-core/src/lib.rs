@@ -38,7 +38,7 @@ pub mod sim;
 pub use control::{
     status, AnyController, Biquad, Butterworth3, Control, Controller, ControllerOptions,
     FaultPolicy, Gains, LinearAdrc, LinearGains, Observer, ObserverGains, ObserverKind, Pid,
-    PidGains, Shaper,
+    PidGains, Shaper, TuneSpec, Tuning,
 };
 pub use error::{AdrcError, Result};
 pub use model::{

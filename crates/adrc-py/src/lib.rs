@@ -12,6 +12,7 @@ mod filter;
 mod montecarlo;
 mod pickle;
 mod plant;
+mod tuning;
 mod types;
 mod wheeled;
 
@@ -49,6 +50,16 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         "DEFAULT_BATTERY_VOLTAGE",
         adrc_core::WheeledPlantConfig::DEFAULT_BATTERY_VOLTAGE,
     )?;
+    m.add(
+        "DEFAULT_TORQUE_LIMIT",
+        adrc_core::TuneSpec::DEFAULT_TORQUE_LIMIT,
+    )?;
+    m.add("DEFAULT_TUNE_RATIO", adrc_core::TuneSpec::DEFAULT_RATIO)?;
+    m.add("DEFAULT_TUNE_ZETA", adrc_core::TuneSpec::DEFAULT_ZETA)?;
+    m.add(
+        "DEFAULT_NOISE_FRACTION",
+        adrc_core::TuneSpec::DEFAULT_NOISE_FRACTION,
+    )?;
     m.add("DT_RANGE", adrc_core::error::DT_RANGE)?;
     m.add("MAX_SIGNAL", adrc_core::error::MAX_SIGNAL)?;
     m.add("MAX_GAIN", adrc_core::error::MAX_GAIN)?;
@@ -68,6 +79,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<wheeled::PyMultipliers>()?;
     m.add_class::<wheeled::PyWheeledPlant>()?;
     m.add_function(wrap_pyfunction!(plant::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(tuning::tuning_report, m)?)?;
     m.add_function(wrap_pyfunction!(montecarlo::monte_carlo_trials, m)?)?;
     Ok(())
 }

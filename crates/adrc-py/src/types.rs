@@ -188,6 +188,44 @@ impl PyGains {
         Ok(Self { inner })
     }
 
+    /// The closed-form tuning's gains (docs/tuning.md): `wn` from the period `dt` (s), the
+    /// robot, the measurement noise std (m, m, rad), the uncompensated latency (s) and the
+    /// wheel-torque limit (N m); `wo = ratio wn`, C1 = 2 wo, C2 = wo^2, cut-off wo, C3 from the
+    /// noise and the force limit, K1 = wn^2, K2 = 2 zeta wn.
+    #[staticmethod]
+    #[pyo3(signature = (robot=None, dt=Real::of(adrc_core::ControllerOptions::DEFAULT_DT), *,
+        noise=PerAxis::of([0.0; 3]), latency=Real::of(0.0),
+        torque_limit=Real::of(adrc_core::TuneSpec::DEFAULT_TORQUE_LIMIT),
+        ratio=Real::of(adrc_core::TuneSpec::DEFAULT_RATIO), zeta=Real::of(adrc_core::TuneSpec::DEFAULT_ZETA),
+        noise_fraction=Real::of(adrc_core::TuneSpec::DEFAULT_NOISE_FRACTION)),
+        text_signature = "(robot=None, dt=0.001, *, noise=0.0, latency=0.0, \
+        torque_limit=1.5, ratio=5.0, zeta=1.0, noise_fraction=0.05)")]
+    #[allow(clippy::too_many_arguments)]
+    fn tune(
+        robot: Option<Obj<PyRobot, n::robot>>,
+        dt: Real<n::dt>,
+        noise: PerAxis<n::noise>,
+        latency: Real<n::latency>,
+        torque_limit: Real<n::torque_limit>,
+        ratio: Real<n::ratio>,
+        zeta: Real<n::zeta>,
+        noise_fraction: Real<n::noise_fraction>,
+    ) -> PyResult<Self> {
+        let a = crate::tuning::args(
+            robot,
+            dt,
+            noise,
+            latency,
+            torque_limit,
+            ratio,
+            zeta,
+            noise_fraction,
+        );
+        Ok(Self {
+            inner: core(adrc_core::Gains::tune(&a.robot, a.dt, &a.spec))?,
+        })
+    }
+
     /// C1 (1/s).
     #[getter]
     fn c1<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {

@@ -16,6 +16,7 @@ pub mod pid;
 pub mod shaping;
 pub mod snapshot;
 pub mod stability;
+pub mod tuning;
 
 use nalgebra::Vector3;
 
@@ -27,6 +28,7 @@ pub use ladrc::{LinearAdrc, LinearGains};
 pub use observer::{Observer, ObserverGains, ObserverKind};
 pub use pid::{Pid, PidGains};
 pub use shaping::Shaper;
+pub use tuning::{TuneSpec, Tuning};
 
 /// A controller the closed loop can drive: measured pose and reference in, generalized force out,
 /// one control period at a time. `step` never allocates and cannot fail.
