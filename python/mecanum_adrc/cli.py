@@ -5,6 +5,7 @@ Examples
     mecanum-adrc compare --out out --json out/compare.json
     mecanum-adrc compare --plant paper --goal -0.3 0.3 0 --duration 3 --dt 5e-4
     mecanum-adrc config --dump my.toml && mecanum-adrc compare --config my.toml
+    mecanum-adrc tune --plant paper --trials 4 --toml tuned.toml   (docs/tuning.md)
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn, TypeVar
 
-from . import __version__
+from . import __version__, tuning
 from ._io import atomic_write_text, strict_dumps
 from .config import (
     PLANTS,
@@ -156,6 +157,7 @@ def _parser() -> argparse.ArgumentParser:
     m.add_argument("--quiet", action="store_true", help="no tables and no progress bar")
 
     _sweep_parser(sub)
+    tuning.add_parser(sub)
 
     g = sub.add_parser("config", help="show or write the embedded default configuration")
     g.add_argument(
@@ -504,6 +506,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _montecarlo(args)
         if args.command == "sweep":
             return _sweep(args)
+        if args.command == "tune":
+            return tuning.run_cli(args)
         return _config(args)
     except KeyboardInterrupt:
         return _interrupted()

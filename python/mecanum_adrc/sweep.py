@@ -50,6 +50,7 @@ __all__ = [
     "Design",
     "SweepResult",
     "design_from_dict",
+    "evaluate_points",
     "load_design",
     "read_results",
     "run_chunk",
@@ -416,6 +417,47 @@ def _run_dask(
     except BaseException:
         client.cancel(list(futs))
         raise
+
+
+def evaluate_points(
+    design: Design,
+    points: list[Mapping[str, Any]],
+    *,
+    backend: str = "local",
+    workers: int | None = None,
+    client: Any = None,
+) -> list[dict[str, np.ndarray]]:
+    """The metric columns (:data:`METRIC_COLUMNS`, one entry per trial) of ``design.trials``
+    trials at each of ``points`` (field to value, as :meth:`Design.points` gives them), on the
+    backends of :func:`sweep`, in memory; the caller checks the points (``point_objects``).
+    Trial ``i`` of every point is seeded from ``(design.seed, i)``, so the result depends on the
+    points alone (used by :mod:`mecanum_adrc.tuning` to evaluate a generation of candidates)."""
+    _validate.option(backend, "backend", ("local", "dask"))
+    chunks = [
+        (p, first, min(design.chunk, design.trials - first))
+        for p in range(len(points))
+        for first in range(0, design.trials, design.chunk)
+    ]
+    tasks = {cid: _task(design, points[p], first, n) for cid, (p, first, n) in enumerate(chunks)}
+    parts: dict[int, dict[str, np.ndarray]] = {}
+
+    def finished(cid: int, cols: dict[str, np.ndarray]) -> None:
+        parts[cid] = cols
+
+    dclient, owned = _dask_client(client, None, workers) if backend == "dask" else (None, ())
+    try:
+        if dclient is None:
+            _run_local(tasks, finished, workers or os.cpu_count() or 1)
+        else:
+            _run_dask(dclient, tasks, finished, 0, uuid.uuid4().hex[:12])
+    finally:
+        for obj in owned:
+            obj.close()
+    out = []
+    for p in range(len(points)):
+        mine = [parts[cid] for cid, c in enumerate(chunks) if c[0] == p]
+        out.append({k: np.concatenate([m[k] for m in mine]) for k in METRIC_COLUMNS})
+    return out
 
 
 def sweep(
