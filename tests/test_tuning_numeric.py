@@ -130,6 +130,9 @@ def test_cli_writes_a_usable_config(tmp_path, capsys) -> None:
         ({"cost": Cost(overshoot=-1.0)}, "cost.overshoot"),
         ({"noise": -1.0}, "noise"),
         ({"config": _small("mujoco")}, "plant"),
+        ({"backend": "mpi"}, "backend"),
+        ({"bounds": {"wn": (1.0,)}}, "bounds.wn"),
+        ({"randomization": {"mass": 0.1}}, "randomization"),
     ],
 )
 def test_bad_arguments_are_one_line_naming_the_field(kw, name) -> None:
@@ -143,3 +146,21 @@ def test_cli_bad_argument(capsys) -> None:
     assert cli.main(["tune", "--params", "wn,foo", "--plant", "paper"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("mecanum-adrc: error: parameters") and "\n" not in err
+
+
+def test_dask_backend_gives_the_local_result() -> None:
+    """The candidates through a Dask cluster (2 worker processes): the same best gains, cost and
+    history as on local threads."""
+    distributed = pytest.importorskip("distributed")
+    cluster = distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    )
+    client = distributed.Client(cluster)
+    try:
+        kw = {**BUDGET, "maxiter": 1, "workers": None}
+        on_dask = tune(_small(), seed=5, backend="dask", client=client, **kw)
+    finally:
+        client.close()
+        cluster.close()
+    local = tune(_small(), seed=5, **kw)
+    assert on_dask.values == local.values and on_dask.history == local.history

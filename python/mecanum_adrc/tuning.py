@@ -40,13 +40,23 @@ import json
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from . import _core, _validate
+from ._io import atomic_write_text
 from ._sweep_design import Design, point_objects
-from .config import PROFILE_ORDER, Config, default_config, dump_config
+from .config import (
+    PLANTS,
+    PROFILE_ORDER,
+    SENSORS,
+    Config,
+    default_config,
+    dump_config,
+    load_config,
+)
 from .exceptions import InvalidParameterError, MecanumAdrcError
 from .labels import AXES
 from .montecarlo import FAILURE_BOUNDS, Randomization
@@ -113,9 +123,7 @@ class Cost:
         pen = excess(cols["peak_voltage"] / self.voltage_limit)
         pen = pen + excess(cols["peak_wheel_slip"] / self.slip_limit) + excess(t)
         j = rmse + self.overshoot * mp + self.effort * t + self.penalty * pen
-        failed = ~np.isfinite(j)
-        for c in ("max_abs_error_theta",):
-            failed |= cols[c] > FAILURE_BOUNDS["theta_error"]
+        failed = ~np.isfinite(j) | (cols["max_abs_error_theta"] > FAILURE_BOUNDS["theta_error"])
         for a in AXES:
             failed |= np.abs(cols[f"final_error_{a}"]) > FAILURE_BOUNDS["final_error"]
         return np.where(failed, self.failure, j)
@@ -311,7 +319,11 @@ def tune(
         raise InvalidParameterError(f"parameters: repeated names in {list(parameters)}")
     split_theta = _validate.flag(split_theta, "split_theta")
     ranges = {p: PARAMETERS[p] for p in parameters}
+    _validate.instance(bounds or {}, "bounds", Mapping, "a mapping of name to (low, high)")
     for name, b in (bounds or {}).items():
+        _validate.instance(b, f"bounds.{name}", (list, tuple), "a (low, high) pair")
+        if len(b) != 2:
+            raise _validate.value_error(f"bounds.{name}", "a (low, high) pair", tuple(b))
         if name not in ranges:
             raise InvalidParameterError(f"bounds: {name!r} is not among the tuned parameters")
         lo = _validate.positive(b[0], f"bounds.{name}")
@@ -328,6 +340,8 @@ def tune(
     if progress is not None:
         _validate.function(progress, "progress", "callable as progress(generation, best_cost)")
     rnd = Randomization() if randomization is None else randomization
+    _validate.instance(rnd, "randomization", Randomization, "a Randomization")
+    _validate.option(backend, "backend", ("local", "dask"))
     c3 = _core.Gains.tune(
         cfg.robot, cfg.controller.dt, noise=noise, torque_limit=cost.torque_limit
     ).c3
@@ -407,10 +421,6 @@ def tune(
 
 def add_parser(sub: Any) -> None:
     """The ``tune`` subcommand's arguments."""
-    from pathlib import Path
-
-    from .config import PLANTS, SENSORS
-
     t = sub.add_parser(
         "tune",
         help="numeric tuning: gains minimizing a simulated cost over Monte-Carlo robots",
@@ -452,9 +462,6 @@ def add_parser(sub: Any) -> None:
 
 def run_cli(args: Any) -> int:
     """Run ``mecanum-adrc tune``."""
-    from ._io import atomic_write_text
-    from .config import load_config
-
     cfg = load_config(args.config) if args.config is not None else default_config()
     exp_kw = {
         k: getattr(args, k)
