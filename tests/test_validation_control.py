@@ -1,6 +1,7 @@
 """Validation of the public API, table-driven: the controller and its parts.
 
-Robot, Gains, Controller (its methods, snapshots and restores), Kinematics, Butterworth.
+Robot, Gains (and the closed-form tuning), Controller (its methods, snapshots and restores),
+Kinematics, Butterworth.
 
 Builders and checks: ``validation_cases.py``; completeness: ``test_validation_coverage.py``.
 """
@@ -27,7 +28,16 @@ from validation_cases import (
     keyword,
 )
 
-from mecanum_adrc import Butterworth, Controller, Gains, Kinematics, LinearAdrc, Pid, Robot
+from mecanum_adrc import (
+    Butterworth,
+    Controller,
+    Gains,
+    Kinematics,
+    LinearAdrc,
+    Pid,
+    Robot,
+    tuning_report,
+)
 
 CASES = Cases()
 
@@ -201,6 +211,22 @@ CASES.per_axis(
 )
 _BANDWIDTH = {k: _GAIN_VALID[k] for k in ("c1", "cutoff")}
 CASES.keywords("per_axis", "Gains.from_bandwidth", Gains.from_bandwidth, _BANDWIDTH)
+
+# Gains.tune, tuning_report (the closed-form tuning, docs/tuning.md) ---------------------------
+_TUNE = {
+    "latency": (1.0, "nonneg"),
+    "torque_limit": (2.0, "positive"),
+    "ratio": (5.0, "positive"),
+    "zeta": (1.0, "positive"),
+    "noise_fraction": (0.5, "positive"),
+}
+for _f, _cid in ((Gains.tune, "Gains.tune"), (tuning_report, "tuning_report")):
+    CASES.instance(_cid, "robot", partial(_f), wrong=Gains())
+    CASES.scalar(_cid, "dt", lambda v, f=_f: f(None, v), valid=1.0, domain="positive")
+    CASES.per_axis(_cid, "noise", keyword(_f, "noise"), valid=[1e-5, 1e-5, 1e-4], domain="nonneg")
+    CASES.keywords("scalar", _cid, _f, _TUNE, required=True)
+    CASES.extra(_cid, "ratio", keyword(_f, "ratio"), {"below_one": (0.5, VALUE)})
+    CASES.extra(_cid, "noise_fraction", keyword(_f, "noise_fraction"), {"above_one": (2.0, VALUE)})
 
 # Controller -------------------------------------------------------------------------------
 CASES.instance("Controller", "robot", lambda v: Controller(v), wrong=Gains())
