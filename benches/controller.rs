@@ -1,7 +1,7 @@
 //! The full controller step (observer + filter + law, 3 axes) and its scalar floor:
 //! `cargo bench -p adrc-core --bench controller`.
 //!
-//! Both observer forms, each in the kernel's AVX copy (where the CPU has AVX) and its portable
+//! The three observer forms (explicit, implicit, boundary layer), each in the kernel's AVX copy (where the CPU has AVX) and its portable
 //! copy, and a "floor": the same implicit step hand-written on plain `[f64; 3]` arrays in the
 //! textbook (unfolded) form of `docs/model.md`; and the baselines, the linear ADRC and the PID.
 
@@ -111,9 +111,20 @@ fn bench(c: &mut Criterion) {
     let z = Vector3::zeros();
     let mut k = 0;
     let mut group = c.benchmark_group("controller_step");
-    for kind in [ObserverKind::Implicit, ObserverKind::Explicit] {
+    for kind in [
+        ObserverKind::Implicit,
+        ObserverKind::Explicit,
+        ObserverKind::Boundary,
+    ] {
+        // The boundary form with a declared 10 µm / 0.1 mrad noise (docs/model.md 4.2).
+        let noise = if kind == ObserverKind::Boundary {
+            Vector3::new(1e-5, 1e-5, 1e-4)
+        } else {
+            Vector3::zeros()
+        };
         let opts = ControllerOptions {
             observer: kind,
+            noise,
             ..Default::default()
         };
         for portable in [false, true] {

@@ -73,7 +73,9 @@ DEFAULT_GAINS: dict[str, Any] = {
 #: Default control period (s), section 6.
 DEFAULT_DT: float = 1e-3
 
-_OBSERVERS = ("implicit", "explicit")
+_OBSERVERS = ("implicit", "explicit", "boundary")
+#: Section 4.2: boundary-layer width per declared noise standard deviation.
+BOUNDARY_SIGMAS = 3.0
 _INTEGRATORS = ("rk4", "semi_implicit_euler")
 
 
@@ -666,10 +668,13 @@ class ReferenceController:
         take the defaults.
     dt : float
         Control period (s); every cut-off must be below ``pi / dt``.
-    observer : {"implicit", "explicit"}
-        Discretization of the observer (section 4.1).
+    observer : {"implicit", "explicit", "boundary"}
+        Discretization of the observer (section 4.1; "boundary": section 4.2).
     rejection : bool
         Subtract the disturbance estimate in the control law.
+    noise : array_like, shape (3,), optional
+        Declared measurement-noise standard deviation (m, m, rad) of the boundary form: layer
+        width ``delta = BOUNDARY_SIGMAS * noise`` (section 4.2). Zero if omitted.
 
     Attributes
     ----------
@@ -695,6 +700,7 @@ class ReferenceController:
         dt: float,
         observer: str = "implicit",
         rejection: bool = True,
+        noise: Any = None,
     ) -> None:
         if observer not in _OBSERVERS:
             raise ValueError(f"observer must be one of {_OBSERVERS}, got {observer!r}")
@@ -724,6 +730,15 @@ class ReferenceController:
         self._c3 = [float(v) for v in self.c3]
         self._k1 = [float(v) for v in self.k1]
         self._k2 = [float(v) for v in self.k2]
+        sigma = [0.0, 0.0, 0.0] if noise is None else _list3(noise, "noise")
+        self._delta = [BOUNDARY_SIGMAS * x if observer == "boundary" else 0.0 for x in sigma]
+        # Section 4.2: the boundary form's velocity and disturbance estimates use the filter
+        # output yf with the gains c1 delta and M (C3 + (C2 + a C1) delta).
+        self._vel_gain = [self._c1[i] * self._delta[i] for i in range(3)]
+        self._dist_gain = [
+            self._m[i] * (self._c3[i] + (self._c2[i] + self._a[i] * self._c1[i]) * self._delta[i])
+            for i in range(3)
+        ]
         self.reset(np.zeros(3))
 
     def reset(self, y0: Any, v0: Any = None) -> None:
@@ -792,6 +807,27 @@ class ReferenceController:
         self._x1[i] = y - e_k
         return e_k, s_k
 
+    def _advance_boundary(self, i: int, y: float) -> tuple[float, float]:
+        """Backward-Euler observer update of axis i with sat(e / delta) (section 4.2)."""
+        dt = self.dt
+        a, b = self._a[i], self._b[i]
+        c1, c2, c3 = self._c1[i], self._c2[i], self._c3[i]
+        delta = self._delta[i]
+        g = 1.0 + a * dt
+        big_a = 1.0 + c1 * dt + c2 * dt**2 / g
+        w = y - self._x1[i] - dt * (self._x2[i] + dt * b * self._tau_prev[i]) / g
+        h = c3 * dt**2 / g
+        band = h + big_a * delta
+        if band > 0.0 and abs(w) <= band:
+            s_k = w / band  # inside the layer: A e = w - (h / delta) e, s = e / delta
+            e_k = delta * s_k
+        else:
+            s_k = _sign(w)
+            e_k = (w - h * s_k) / big_a
+        self._x2[i] = (self._x2[i] + dt * (b * self._tau_prev[i] + c2 * e_k + c3 * s_k)) / g
+        self._x1[i] = y - e_k
+        return e_k, s_k
+
     def step(self, y: Any, pos_ref: Any, vel_ref: Any, acc_ref: Any) -> np.ndarray:
         """One control step at t_k: advance the observer, filter, then compute the control law.
 
@@ -829,7 +865,11 @@ class ReferenceController:
         xdd_d: Sequence[float],
     ) -> list[float]:
         # 1. Observer from t_{k-1} to t_k.
-        advance = self._advance_explicit if self.observer == "explicit" else self._advance_implicit
+        advance = {
+            "explicit": self._advance_explicit,
+            "implicit": self._advance_implicit,
+            "boundary": self._advance_boundary,
+        }[self.observer]
         e = [0.0, 0.0, 0.0]
         s = [0.0, 0.0, 0.0]
         for i in range(3):
@@ -837,14 +877,15 @@ class ReferenceController:
 
         # 2. Filter the sign term; disturbance estimate in force units, Gamma_hat = M C3 yf.
         yf = self.filter._step_list(s)
-        gamma_hat = [self._m[i] * self._c3[i] * yf[i] for i in range(3)]
+        gamma_hat = [self._dist_gain[i] * yf[i] for i in range(3)]
 
-        # 3. Control law (eq. 17).
+        # 3. Control law (eq. 17) on the velocity estimate (section 4.2: x2 + C1 delta yf).
         tau = [0.0, 0.0, 0.0]
         for i in range(3):
+            v_hat = self._x2[i] + self._vel_gain[i] * yf[i]
             e1 = y[i] - x_d[i]
-            e2 = self._x2[i] - xd_d[i]
-            tau_i = self._mu[i] * self._x2[i] + self._m[i] * (
+            e2 = v_hat - xd_d[i]
+            tau_i = self._mu[i] * v_hat + self._m[i] * (
                 xdd_d[i] - self._k1[i] * e1 - self._k2[i] * e2
             )
             if self.rejection:
@@ -1032,6 +1073,7 @@ def simulate(
     *,
     observer: str = "implicit",
     rejection: bool = True,
+    noise: Any = None,
     mass_error: Sequence[float] = (0.0, 0.0, 0.0),
     friction_error: Sequence[float] = (0.0, 0.0, 0.0),
     disturbance: Disturbance | None = None,
@@ -1054,10 +1096,12 @@ def simulate(
     pos, vel, acc : array_like, shape (N, 3)
         Reference pose (m, m, rad), velocity (m/s, m/s, rad/s), acceleration (m/s^2, m/s^2,
         rad/s^2).
-    observer : {"implicit", "explicit"}
+    observer : {"implicit", "explicit", "boundary"}
         Observer discretization.
     rejection : bool
         Subtract the disturbance estimate in the control law.
+    noise : array_like, shape (3,), optional
+        Declared noise of the boundary form (m, m, rad), as for :class:`ReferenceController`.
     mass_error : sequence of 3 float
         dM, absolute (kg, kg, kg m^2); ``M + dM > 0``.
     friction_error : sequence of 3 float
@@ -1091,7 +1135,9 @@ def simulate(
         raise ValueError(f"integrator must be one of {_INTEGRATORS}, got {integrator!r}")
     dist = Disturbance.none() if disturbance is None else disturbance
 
-    controller = ReferenceController(robot, gains, dt, observer=observer, rejection=rejection)
+    controller = ReferenceController(
+        robot, gains, dt, observer=observer, rejection=rejection, noise=noise
+    )
     dt = controller.dt
     d_mass = _vec3(mass_error, "mass_error")
     d_mu = _vec3(friction_error, "friction_error")

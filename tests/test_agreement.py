@@ -363,6 +363,17 @@ def controller_cases(draw: st.DrawFn) -> dict:
     }
 
 
+def streams(case: dict) -> tuple[np.ndarray, ...]:
+    """The reference (pos, vel, acc) and the measurement stream y (a smooth trajectory plus
+    optional Gaussian noise) of a controller case, each (N, 3)."""
+    t = np.arange(case["n_steps"]) * case["dt"]
+    pos, vel, acc = evaluate(case["reference"], t)
+    y = evaluate(case["measurement"], t)[0]
+    if case["noise"] > 0:
+        y = y + np.random.default_rng(case["seed"]).normal(0.0, case["noise"], y.shape)
+    return pos, vel, acc, y
+
+
 @MANY
 @given(controller_cases())
 def test_controller_steps_agree(case: dict) -> None:
@@ -371,11 +382,7 @@ def test_controller_steps_agree(case: dict) -> None:
     (a smooth trajectory plus optional noise, not the plant) that is the same for both; with an
     optional reset part-way. Tolerance: module docstring (per array over the run)."""
     dt, n = case["dt"], case["n_steps"]
-    t = np.arange(n) * dt
-    pos, vel, acc = evaluate(case["reference"], t)
-    y = evaluate(case["measurement"], t)[0]
-    if case["noise"] > 0:
-        y = y + np.random.default_rng(case["seed"]).normal(0.0, case["noise"], y.shape)
+    pos, vel, acc, y = streams(case)
 
     rust = ma.Controller(
         rust_robot(case["robot"]), rust_gains(case["gains"]), dt, observer=case["observer"],

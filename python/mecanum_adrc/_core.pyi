@@ -42,6 +42,7 @@ _F = NDArray[np.float64]
 DEFAULT_DT: float
 """Default control period (s): 1 ms."""
 DEFAULT_OBSERVER: str
+BOUNDARY_SIGMAS: float
 """Default observer form: ``'implicit'``."""
 DEFAULT_SUBSTEPS: int
 """Default sub-steps per period of the paper plant."""
@@ -338,10 +339,15 @@ class Controller:
         Gains (default: ``Gains()``).
     dt : float
         Control period (s), default 1e-3.
-    observer : {"implicit", "explicit"}
+    observer : {"implicit", "explicit", "boundary"}
         Discretization of the observer (docs/model.md, section 4.1); default "implicit".
+        "boundary" is the implicit form with ``sat(e / width)`` instead of ``sign(e)``, the
+        layer's width ``BOUNDARY_SIGMAS * noise`` (3 sigma; section 4.2): for noisy poses.
     rejection : bool
         Subtract the disturbance estimate from the control law (default True).
+    noise : float or sequence of 3, optional
+        Declared standard deviation of the measurement noise (m, m, rad), per axis; sets the
+        boundary observer's layer width (required to be zero, i.e. left out, with the others).
     strict : bool
         Raise on an invalid or gated measurement instead of holding (default False).
     dt_min, dt_max : float
@@ -371,6 +377,7 @@ class Controller:
         innovation_gate: float | None = None,
         shaping_rate: _PerAxis | None = None,
         shaping_jerk: _PerAxis | None = None,
+        noise: _PerAxis | None = None,
     ) -> Controller: ...
     def set_shaping(self, rate: _PerAxis | None = None, jerk: _PerAxis | None = None) -> None:
         """Actuator-signal shaping (the paper's future work 3): rate (N/s; N m/s on theta) and
@@ -488,7 +495,14 @@ class Controller:
         """Control period (s)."""
     @property
     def observer(self) -> str:
-        """ "implicit" or "explicit"."""
+        """ "implicit", "explicit" or "boundary"."""
+    @property
+    def noise(self) -> _F:
+        """Declared measurement-noise standard deviation (m, m, rad); zero unless declared."""
+    @property
+    def boundary_width(self) -> _F:
+        """Boundary-layer width ``BOUNDARY_SIGMAS * noise`` of the boundary observer (m, m,
+        rad); zero with the other observers."""
     @property
     def rejection(self) -> bool:
         """Whether the disturbance estimate is subtracted in the law (eq. 17)."""

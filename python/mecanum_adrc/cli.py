@@ -77,7 +77,18 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--duration", type=float, help="duration T of the timed profiles (s)")
     c.add_argument("--settle", type=float, help="time simulated after the move (s)")
     c.add_argument("--dt", type=float, help="control period (s)")
-    c.add_argument("--observer", choices=("implicit", "explicit"), help="observer discretization")
+    c.add_argument(
+        "--observer",
+        choices=("implicit", "explicit", "boundary"),
+        help="observer discretization (boundary: sat(e / 3 sigma), with --declared-noise)",
+    )
+    c.add_argument(
+        "--declared-noise",
+        type=float,
+        nargs=3,
+        metavar=("SX", "SY", "STHETA"),
+        help="pose-noise standard deviation declared to the boundary observer (m, m, rad)",
+    )
     c.add_argument("--no-rejection", action="store_true", help="turn disturbance rejection off")
     c.add_argument(
         "--no-anti-windup",
@@ -187,6 +198,8 @@ def _apply_overrides(cfg: Config, args: argparse.Namespace) -> Config:
         ctrl_kw["dt"] = args.dt
     if args.observer is not None:
         ctrl_kw["observer"] = args.observer
+    if args.declared_noise is not None:
+        ctrl_kw["noise"] = tuple(args.declared_noise)
     if args.no_rejection:
         ctrl_kw["rejection"] = False
     new = dataclasses.replace(

@@ -11,7 +11,10 @@ Schema (units in brackets)::
                   friction = [mu_x, mu_y, mu_theta] [N s/m, N s/m, N m s/rad]
     [gains]       c1 [1/s], c2 [1/s^2], c3 [m/s^2], cutoff [rad/s], k1 [1/s^2], k2 [1/s]
                   (each a number or a list of 3)
-    [controller]  dt [s], observer = "implicit" | "explicit", rejection = true | false
+    [controller]  dt [s], observer = "implicit" | "explicit" | "boundary",
+                  rejection = true | false,
+                  noise [m, m, rad] (declared pose-noise sigma, a number or a list of 3; sets
+                  the boundary observer's layer width 3 sigma; only with "boundary")
     [experiment]  start, goal [m, m, rad], duration [s], settle [s],
                   plant = "wheeled" | "paper" | "mujoco" (needs mecanum-adrc[mujoco]),
                   sensors = "odometry_imu" | "tracker" | "odometry" | "ideal" (wheeled plant),
@@ -64,11 +67,14 @@ _GAIN_KEYS = ("c1", "c2", "c3", "cutoff", "k1", "k2")
 
 @dataclass(frozen=True)
 class ControllerConfig:
-    """Controller options: period ``dt`` (s), observer discretization, rejection switch."""
+    """Controller options: period ``dt`` (s), observer discretization, rejection switch, and
+    the declared pose-noise standard deviation ``noise`` (m, m, rad; a number or 3) of the
+    boundary observer (None: not declared)."""
 
     dt: float = 1e-3
     observer: str = "implicit"
     rejection: bool = True
+    noise: float | tuple[float, ...] | None = None
 
 
 @dataclass(frozen=True)
@@ -138,8 +144,9 @@ class Config:
         """A :class:`~mecanum_adrc.Controller` with this configuration."""
         c = self.controller
         return _core.Controller(
-            self.robot, self.gains, c.dt, observer=c.observer, rejection=c.rejection
-        )
+            self.robot, self.gains, c.dt, observer=c.observer, rejection=c.rejection,
+            noise=c.noise,
+        )  # fmt: skip
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data (floats, lists, strings), the TOML document's content."""
@@ -147,7 +154,11 @@ class Config:
         return {
             "robot": {k: _plain(getattr(r, k)) for k in _ROBOT_KEYS},
             "gains": {k: _plain(getattr(g, k)) for k in _GAIN_KEYS},
-            "controller": dataclasses.asdict(self.controller),
+            "controller": {
+                k: list(v) if isinstance(v, tuple) else v
+                for k, v in dataclasses.asdict(self.controller).items()
+                if v is not None  # TOML has no null: an undeclared noise is left out
+            },
             "experiment": {k: _plain(v) for k, v in dataclasses.asdict(self.experiment).items()},
         }
 
@@ -285,7 +296,9 @@ def from_dict(data: Mapping[str, Any]) -> Config:
         )
     robot = _core.Robot(**_section(data, "robot", _ROBOT_KEYS))
     gains = _core.Gains(**_section(data, "gains", _GAIN_KEYS))
-    ctrl_sec = _section(data, "controller", ("dt", "observer", "rejection"))
+    ctrl_sec = _section(data, "controller", ("dt", "observer", "rejection", "noise"))
+    if isinstance(ctrl_sec.get("noise"), list):
+        ctrl_sec["noise"] = tuple(ctrl_sec["noise"])
     controller = dataclasses.replace(ControllerConfig(), **ctrl_sec)
     exp_keys = tuple(f.name for f in dataclasses.fields(ExperimentConfig))
     experiment = _experiment(_section(data, "experiment", exp_keys))

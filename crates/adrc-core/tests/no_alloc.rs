@@ -42,11 +42,21 @@ fn controller_and_plant_steps_do_not_allocate() {
         },
         Disturbance::Samples(vec![Vector3::repeat(0.5); 100]),
     ];
-    for observer in [ObserverKind::Implicit, ObserverKind::Explicit] {
+    for observer in [
+        ObserverKind::Implicit,
+        ObserverKind::Explicit,
+        ObserverKind::Boundary,
+    ] {
         for integrator in [Integrator::Rk4, Integrator::SemiImplicitEuler] {
             for d in &disturbances {
+                let noise = if observer == ObserverKind::Boundary {
+                    Vector3::new(1e-5, 1e-5, 1e-4)
+                } else {
+                    Vector3::zeros()
+                };
                 let opts = ControllerOptions {
                     observer,
+                    noise,
                     ..Default::default()
                 };
                 let mut c = Controller::new(robot, Gains::paper(), opts).unwrap();

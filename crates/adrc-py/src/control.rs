@@ -6,7 +6,7 @@ use numpy::{PyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use crate::args::{
-    n, Flag, Limit, Obj, PerAxisLimit, Real, Rows3, Rows3Any, Text, Vec3, Vec3Any, Wraps,
+    n, Flag, Limit, Obj, PerAxis, PerAxisLimit, Real, Rows3, Rows3Any, Text, Vec3, Vec3Any, Wraps,
 };
 use crate::convert::{array, array_n3, check_real_dtype, out3, real, write3};
 use crate::errors::{core, in_use};
@@ -108,10 +108,10 @@ impl PyController {
     #[new]
     #[pyo3(signature = (robot=None, gains=None, dt=None, *, observer=None, rejection=None,
         strict=None, dt_min=None, dt_max=None, innovation_gate=None, shaping_rate=None,
-        shaping_jerk=None),
+        shaping_jerk=None, noise=None),
         text_signature = "(robot=None, gains=None, dt=0.001, *, observer='implicit', \
         rejection=True, strict=False, dt_min=None, dt_max=None, innovation_gate=None, \
-        shaping_rate=None, shaping_jerk=None)")]
+        shaping_rate=None, shaping_jerk=None, noise=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         robot: Option<Obj<PyRobot, n::robot>>,
@@ -125,6 +125,7 @@ impl PyController {
         innovation_gate: Option<Limit<n::innovation_gate>>,
         shaping_rate: Option<PerAxisLimit<n::shaping_rate>>,
         shaping_jerk: Option<PerAxisLimit<n::shaping_jerk>>,
+        noise: Option<PerAxis<n::noise>>,
     ) -> PyResult<Self> {
         let robot = robot.map_or_else(Robot::paper, |r| r.0);
         let gains = gains.map_or_else(Gains::paper, |g| g.0);
@@ -132,6 +133,7 @@ impl PyController {
             dt: dt.map_or(ControllerOptions::DEFAULT_DT, |d| d.0),
             observer: observer.map_or(Ok(ObserverKind::DEFAULT), |o| core(o.0.parse()))?,
             rejection: rejection.is_none_or(|r| r.0),
+            noise: noise.map_or([0.0; 3], |x| x.0).into(),
         };
         let mut inner = core(Controller::new(robot, gains, options))?;
         let policy = policy_from(*inner.policy(), strict, dt_min, dt_max, innovation_gate);
@@ -360,10 +362,20 @@ impl PyController {
     fn dt(&self) -> f64 {
         self.inner.options().dt
     }
-    /// "implicit" or "explicit".
+    /// "implicit", "explicit" or "boundary".
     #[getter]
     fn observer(&self) -> &'static str {
         self.inner.options().observer.name()
+    }
+    /// Declared measurement-noise standard deviation (m, m, rad); zero unless declared.
+    #[getter]
+    fn noise<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.inner.options().noise.as_slice())
+    }
+    /// Boundary-layer width of the boundary observer, 3 x noise (m, m, rad); zero otherwise.
+    #[getter]
+    fn boundary_width<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.inner.boundary_width().as_slice())
     }
     /// Whether the disturbance estimate is subtracted in the law (eq. 17).
     #[getter]

@@ -33,6 +33,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // signatures; tests/test_defaults.py checks that the signatures agree with these.
     m.add("DEFAULT_DT", adrc_core::ControllerOptions::DEFAULT_DT)?;
     m.add("DEFAULT_OBSERVER", adrc_core::ObserverKind::DEFAULT.name())?;
+    m.add("BOUNDARY_SIGMAS", adrc_core::ObserverKind::BOUNDARY_SIGMAS)?;
     m.add(
         "DEFAULT_SUBSTEPS",
         adrc_core::PaperPlantConfig::DEFAULT_SUBSTEPS,

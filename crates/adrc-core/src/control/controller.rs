@@ -6,7 +6,6 @@ use nalgebra::Vector3;
 use super::faults::{self, status, FaultPolicy};
 use super::gains::{ControllerOptions, Gains};
 use super::kernel::{self, axes, lanes, Coeffs, Inputs, State};
-use super::observer::ObserverKind;
 use super::shaping::Shaper;
 use super::stability;
 use crate::error::{finite, period, within, AdrcError, Result, MAX_SIGNAL};
@@ -21,6 +20,8 @@ pub struct Controller {
     pub(super) policy: FaultPolicy,
     /// Kernel constants of the nominal period.
     pub(super) coeffs: Coeffs,
+    /// Boundary-layer width (m, m, rad) of the boundary observer; zero otherwise.
+    pub(super) width: Vector3<f64>,
     /// Observer, filter and output state (see `kernel`).
     pub(super) state: State,
     /// Run the AVX copy of the kernel.
@@ -43,8 +44,16 @@ impl Controller {
     pub fn new(robot: Robot, gains: Gains, options: ControllerOptions) -> Result<Self> {
         let dt = period("dt", options.dt)?;
         let policy = FaultPolicy::for_period(dt);
-        stability::check(&robot, &gains, dt, options.observer, options.rejection)?;
-        let coeffs = Coeffs::new(&robot, &gains, dt, options.rejection)?;
+        let width = options.boundary_width()?;
+        stability::check(
+            &robot,
+            &gains,
+            dt,
+            options.observer,
+            options.rejection,
+            &width,
+        )?;
+        let coeffs = Coeffs::new(&robot, &gains, dt, options.rejection, &width)?;
         policy.validate(dt, gains.cutoff.max())?;
         Ok(Self {
             robot,
@@ -52,6 +61,7 @@ impl Controller {
             options,
             policy,
             coeffs,
+            width,
             state: State::default(),
             simd: kernel::simd_available(),
             shaper: Shaper::off(),
@@ -110,13 +120,14 @@ impl Controller {
     /// controller is left unchanged.
     pub fn set_gains(&mut self, gains: Gains) -> Result<()> {
         let dt = self.options.dt;
-        let coeffs = Coeffs::new(&self.robot, &gains, dt, self.options.rejection)?;
+        let coeffs = Coeffs::new(&self.robot, &gains, dt, self.options.rejection, &self.width)?;
         stability::check(
             &self.robot,
             &gains,
             dt,
             self.options.observer,
             self.options.rejection,
+            &self.width,
         )?;
         self.policy.validate(dt, gains.cutoff.max())?;
         let m_c3 = coeffs.mc3;
@@ -231,8 +242,14 @@ impl Controller {
         }
         // Another interval: its own constants (always valid: the policy keeps dt_max below
         // Nyquist), the prediction over it, and afterwards the nominal prediction again.
-        let c = Coeffs::new(&self.robot, &self.gains, dt, self.options.rejection)
-            .unwrap_or(self.coeffs);
+        let c = Coeffs::new(
+            &self.robot,
+            &self.gains,
+            dt,
+            self.options.rejection,
+            &self.width,
+        )
+        .unwrap_or(self.coeffs);
         self.state.pred = c.prediction(&self.state);
         self.run(Some(&c), y, pos_ref, vel_ref, acc_ref);
         Ok(self.finish(true))
@@ -252,10 +269,9 @@ impl Controller {
             return; // holds the last finite output until a reset
         }
         let held = self.state.tau;
-        let implicit = self.options.observer == ObserverKind::Implicit;
         let c = other.unwrap_or(&self.coeffs);
         kernel::step(
-            implicit,
+            self.options.observer,
             self.simd,
             c,
             &mut self.state,
@@ -410,6 +426,11 @@ impl Controller {
     /// The options in use.
     pub fn options(&self) -> &ControllerOptions {
         &self.options
+    }
+    /// Boundary-layer width of the boundary observer (m, m, rad; `docs/model.md`, section
+    /// 4.2); zero with the other observers.
+    pub fn boundary_width(&self) -> Vector3<f64> {
+        self.width
     }
     /// Observer position estimate xh1 (m, m, rad).
     pub fn position_estimate(&self) -> Vector3<f64> {

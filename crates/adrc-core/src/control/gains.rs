@@ -111,11 +111,37 @@ pub struct ControllerOptions {
     pub observer: ObserverKind,
     /// Subtract the disturbance estimate (the ADRC term) from the control law.
     pub rejection: bool,
+    /// Declared standard deviation of the measurement noise (m, m, rad); sets the boundary
+    /// observer's layer width `ObserverKind::BOUNDARY_SIGMAS * noise` (`docs/model.md`,
+    /// section 4.2). Zero (the default) with the other observers.
+    pub noise: Vector3<f64>,
 }
 
 impl ControllerOptions {
     /// Default control period: 1 ms (1 kHz).
     pub const DEFAULT_DT: f64 = 1e-3;
+
+    /// The boundary layer's width per axis (m, m, rad): `BOUNDARY_SIGMAS * noise` for the
+    /// boundary observer, zero for the others.
+    ///
+    /// # Errors
+    /// A noise that is negative, non-finite or too large ([`AdrcError`] naming `noise`), or a
+    /// non-zero noise declared with an observer that does not use it.
+    pub fn boundary_width(&self) -> Result<Vector3<f64>> {
+        let max = super::observer::MAX_BOUNDARY_WIDTH / ObserverKind::BOUNDARY_SIGMAS;
+        for x in each3("noise", self.noise.into(), non_negative)? {
+            within("noise", x, 0.0, max, "(m, m, rad)")?;
+        }
+        match self.observer {
+            ObserverKind::Boundary => Ok(ObserverKind::BOUNDARY_SIGMAS * self.noise),
+            _ if self.noise != Vector3::zeros() => Err(AdrcError::OutOfRange {
+                name: "noise",
+                expected: "zero unless observer = 'boundary' (the only form that uses it)".into(),
+                value: self.noise.amax(),
+            }),
+            _ => Ok(Vector3::zeros()),
+        }
+    }
 }
 
 impl Default for ControllerOptions {
@@ -124,6 +150,7 @@ impl Default for ControllerOptions {
             dt: Self::DEFAULT_DT,
             observer: ObserverKind::DEFAULT,
             rejection: true,
+            noise: Vector3::zeros(),
         }
     }
 }
@@ -142,6 +169,24 @@ mod tests {
             Gains::from_bandwidth([5.0; 3], [1.0; 3]).unwrap()
         );
         assert!(Gains::from_bandwidth([0.0, 1.0, 1.0], [1.0; 3]).is_err());
+        // The declared noise: used by the boundary observer only, checked by name.
+        let mut o = ControllerOptions {
+            noise: Vector3::new(1e-5, 2e-5, 1e-4),
+            ..Default::default()
+        };
+        let e = o.boundary_width().unwrap_err();
+        assert!(
+            matches!(e, AdrcError::OutOfRange { name: "noise", .. }),
+            "{e}"
+        );
+        o.observer = ObserverKind::Boundary;
+        assert_eq!(o.boundary_width().unwrap(), 3.0 * o.noise);
+        o.noise[1] = -1.0;
+        let e = o.boundary_width().unwrap_err();
+        assert!(
+            matches!(e, AdrcError::Negative { name: "noise", .. }),
+            "{e}"
+        );
         assert!(Gains::new(
             [250.0; 3],
             [15.0; 3],

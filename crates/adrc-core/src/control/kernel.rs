@@ -16,7 +16,7 @@ use nalgebra::Vector3;
 
 use super::butterworth::Biquad;
 use super::gains::Gains;
-use super::observer::Interval;
+use super::observer::{Interval, ObserverKind};
 use crate::error::Result;
 use crate::model::Robot;
 
@@ -60,20 +60,27 @@ pub(super) struct Coeffs {
     h: Lanes,
     inv_h: Lanes,
     inv_a: Lanes,
+    // Boundary layer (section 4.2): the band of |w| inside which s = w / band and e = A delta s
+    // / A; without a layer band = h and inv_band = inv_h.
+    band: Lanes,
+    inv_band: Lanes,
+    a_delta: Lanes,
     // Butterworth biquads (transposed direct form II).
     b0: Lanes,
     b1: Lanes,
     b2: Lanes,
     a1: Lanes,
     a2: Lanes,
-    // Law: tau = kappa x2 + M a + M K2 v - M K1 (y - p) - rej M C3 yf.
+    // Law: tau = kappa x2 + M a + M K2 v - M K1 (y - p) - mc3r yf.
     kappa: Lanes,
     m: Lanes,
     mk1: Lanes,
     mk2: Lanes,
-    /// `M C3`: the disturbance estimate is `M C3 yf`.
+    /// `M C3`: the disturbance estimate is `M C3 yf`. With a boundary layer of width delta,
+    /// `M (C3 + (C2 + a C1) delta)` (section 4.2).
     pub mc3: Lanes,
-    /// `M C3` with rejection on, 0 with it off.
+    /// The law's coefficient of `yf`: `mc3` with rejection on, 0 with it off; with a boundary
+    /// layer minus `kappa C1 delta` (the velocity estimate's correction `C1 delta yf`).
     mc3r: Lanes,
     // Next prediction expanded in the implicit step's (e, s):
     // pred' = y + ak xb + beta f - bm z1 + pe (e / inv_a) + ps s.
@@ -84,11 +91,18 @@ pub(super) struct Coeffs {
 }
 
 impl Coeffs {
-    /// The constants for `robot` and `gains` at interval `dt` (s).
+    /// The constants for `robot` and `gains` at interval `dt` (s), with boundary-layer width
+    /// `width` (m, m, rad; zero: the set-valued sign).
     ///
     /// # Errors
     /// A cut-off at or above Nyquist at `dt`, as [`Biquad::butterworth`].
-    pub(super) fn new(robot: &Robot, gains: &Gains, dt: f64, rejection: bool) -> Result<Self> {
+    pub(super) fn new(
+        robot: &Robot,
+        gains: &Gains,
+        dt: f64,
+        rejection: bool,
+        width: &Vector3<f64>,
+    ) -> Result<Self> {
         let q = [
             Biquad::butterworth(gains.cutoff[0], dt)?,
             Biquad::butterworth(gains.cutoff[1], dt)?,
@@ -101,7 +115,8 @@ impl Coeffs {
         let mu = lanes(&mu3);
         let b = lane(&|i| 1.0 / m3[i]);
         // The implicit solve's constants, as the standalone observer has them.
-        let iv = Interval::new(&mu3.component_div(&m3), o, dt);
+        let iv = Interval::with_layer(&mu3.component_div(&m3), o, dt, width);
+        let kappa = lane(&|i| mu3[i] - m3[i] * gains.k2[i]);
         let (inv_g, h, inv_h, inv_a) = (
             lanes(&iv.inv_g),
             lanes(&iv.h),
@@ -112,9 +127,23 @@ impl Coeffs {
         let beta = lane(&|i| dt * dt * b[i] * inv_g[i]);
         let ce = lane(&|i| dt * o.c2[i] * inv_g[i]);
         let cs = lane(&|i| dt * o.c3[i] * inv_g[i]);
-        let kappa = lane(&|i| mu3[i] - m3[i] * gains.k2[i]);
-        let mc3 = lane(&|i| m3[i] * o.c3[i]);
-        let mc3r = if rejection { mc3 } else { [0.0; LANES] };
+        let a3 = mu3.component_div(&m3);
+        // Without a layer exactly M C3 (bit for bit the implicit form's constants).
+        let mc3 = lane(&|i| {
+            if width[i] > 0.0 {
+                m3[i] * (o.c3[i] + (o.c2[i] + a3[i] * o.c1[i]) * width[i])
+            } else {
+                m3[i] * o.c3[i]
+            }
+        });
+        let rejected = if rejection { mc3 } else { [0.0; LANES] };
+        let mc3r = lane(&|i| {
+            if width[i] > 0.0 {
+                rejected[i] - kappa[i] * o.c1[i] * width[i]
+            } else {
+                rejected[i]
+            }
+        });
         let b0 = lane(&|i| q[i].b0);
         Ok(Self {
             dt,
@@ -132,6 +161,9 @@ impl Coeffs {
             h,
             inv_h,
             inv_a,
+            band: lanes(&iv.band),
+            inv_band: lanes(&iv.inv_band),
+            a_delta: lanes(&iv.a_delta),
             b0,
             b1: lane(&|i| q[i].b1),
             b2: lane(&|i| q[i].b2),
@@ -329,16 +361,19 @@ fn filter_and_law(c: &Coeffs, st: &mut State, inp: &Inputs) -> (V, V) {
 }
 
 /// One implicit period (section 4.1): the set-valued sign solved in closed form, then the
-/// filter and the law; `st.pred` must hold the prediction for this interval.
+/// filter and the law; `st.pred` must hold the prediction for this interval. With `LAYER`, the
+/// boundary form (section 4.2): inside the band the saturation is linear, `e = delta s`.
 #[inline(always)]
-fn implicit_body(c: &Coeffs, st: &mut State, inp: &Inputs) {
+fn implicit_body<const LAYER: bool>(c: &Coeffs, st: &mut State, inp: &Inputs) {
     let y = V(lanes(inp.y));
     let w = y - V(st.pred);
-    // |w| <= h: inside the sliding band, e = 0 and s = w / h; outside, s = sign(w).
-    let outside = w.abs().gt(V(c.h));
+    // |w| <= band (h without a layer): inside, s = w / band and e = 0 (sliding) or delta s
+    // (layer); outside, s = sign(w).
+    let outside = w.abs().gt(V(c.band));
     // sign(w) and h sign(w) as sign copies (exact, and shorter than a multiply).
-    let s = outside.select(V::ONE.with_sign_of(w), w * V(c.inv_h));
-    let ee = outside.select(w - V(c.h).with_sign_of(w), V::ZERO);
+    let s = outside.select(V::ONE.with_sign_of(w), w * V(c.inv_band));
+    let inside = if LAYER { V(c.a_delta) * s } else { V::ZERO };
+    let ee = outside.select(w - V(c.h).with_sign_of(w), inside);
     let e = ee * V(c.inv_a);
     let xb = V(c.inv_g) * V(st.x2) + V(c.bx) * V(st.tau);
     st.x2 = (xb + V(c.ce) * e + V(c.cs) * s).0;
@@ -371,7 +406,13 @@ fn explicit_body(c: &Coeffs, st: &mut State, inp: &Inputs) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 fn implicit_avx(c: &Coeffs, st: &mut State, inp: &Inputs) {
-    implicit_body(c, st, inp);
+    implicit_body::<false>(c, st, inp);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn boundary_avx(c: &Coeffs, st: &mut State, inp: &Inputs) {
+    implicit_body::<true>(c, st, inp);
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -394,25 +435,25 @@ pub(super) fn simd_available() -> bool {
 
 /// One period of the kernel. `simd` must come from [`simd_available`].
 #[inline(always)]
-pub(super) fn step(implicit: bool, simd: bool, c: &Coeffs, st: &mut State, inp: &Inputs) {
+pub(super) fn step(kind: ObserverKind, simd: bool, c: &Coeffs, st: &mut State, inp: &Inputs) {
     #[cfg(target_arch = "x86_64")]
     if simd {
         // SAFETY: `simd` is true only when the CPU reports AVX (`simd_available`), the one
         // requirement of these functions; they are otherwise ordinary safe code.
         unsafe {
-            if implicit {
-                implicit_avx(c, st, inp);
-            } else {
-                explicit_avx(c, st, inp);
+            match kind {
+                ObserverKind::Implicit => implicit_avx(c, st, inp),
+                ObserverKind::Explicit => explicit_avx(c, st, inp),
+                ObserverKind::Boundary => boundary_avx(c, st, inp),
             }
         }
         return;
     }
     let _ = simd;
-    if implicit {
-        implicit_portable(c, st, inp);
-    } else {
-        explicit_portable(c, st, inp);
+    match kind {
+        ObserverKind::Implicit => implicit_portable(c, st, inp),
+        ObserverKind::Explicit => explicit_portable(c, st, inp),
+        ObserverKind::Boundary => boundary_portable(c, st, inp),
     }
 }
 
@@ -420,7 +461,12 @@ pub(super) fn step(implicit: bool, simd: bool, c: &Coeffs, st: &mut State, inp: 
 /// code whatever it is inlined into.
 #[inline(never)]
 fn implicit_portable(c: &Coeffs, st: &mut State, inp: &Inputs) {
-    implicit_body(c, st, inp);
+    implicit_body::<false>(c, st, inp);
+}
+
+#[inline(never)]
+fn boundary_portable(c: &Coeffs, st: &mut State, inp: &Inputs) {
+    implicit_body::<true>(c, st, inp);
 }
 
 #[inline(never)]
@@ -437,12 +483,26 @@ mod tests {
         Vector3::from_fn(|_, _| scale * (rng.uniform() - 0.5))
     }
 
-    fn controllers(kind: ObserverKind, rejection: bool) -> Controller {
-        let opts = ControllerOptions {
+    /// The declared noise of the boundary form in these tests (m, m, rad): its layer
+    /// (3 sigma) is wider than the sliding band C3 dt² (2.5e-6 m), so both branches occur.
+    const NOISE: Vector3<f64> = Vector3::new(2e-6, 1e-6, 5e-6);
+
+    fn options(kind: ObserverKind, rejection: bool) -> ControllerOptions {
+        let noise = if kind == ObserverKind::Boundary {
+            NOISE
+        } else {
+            Vector3::new(0.0, 0.0, 0.0)
+        };
+        ControllerOptions {
             observer: kind,
             rejection,
+            noise,
             ..Default::default()
-        };
+        }
+    }
+
+    fn controllers(kind: ObserverKind, rejection: bool) -> Controller {
+        let opts = options(kind, rejection);
         Controller::new(Robot::paper(), Gains::paper(), opts).unwrap()
     }
 
@@ -450,7 +510,11 @@ mod tests {
     /// with timestamps (other intervals) and shaping in the mix.
     #[test]
     fn simd_and_portable_copies_agree_bit_for_bit() {
-        for kind in [ObserverKind::Implicit, ObserverKind::Explicit] {
+        for kind in [
+            ObserverKind::Implicit,
+            ObserverKind::Explicit,
+            ObserverKind::Boundary,
+        ] {
             let mut a = controllers(kind, true);
             let mut b = a;
             a.set_portable(false);
@@ -488,15 +552,21 @@ mod tests {
         let robot = Robot::paper();
         let g = Gains::from_bandwidth([5.0, 4.0, 3.0], [1.0, 0.7, 0.5]).unwrap();
         let (m, mu, dt) = (robot.inertia(), robot.friction(), 1e-3);
-        for kind in [ObserverKind::Implicit, ObserverKind::Explicit] {
+        for kind in [
+            ObserverKind::Implicit,
+            ObserverKind::Explicit,
+            ObserverKind::Boundary,
+        ] {
             for rejection in [true, false] {
                 let opts = ControllerOptions {
-                    observer: kind,
-                    rejection,
                     dt,
+                    ..options(kind, rejection)
                 };
                 let mut c = Controller::new(robot, g, opts).unwrap();
                 let mut obs = Observer::new(&robot, g.observer, dt, kind).unwrap();
+                if kind == ObserverKind::Boundary {
+                    obs = obs.with_boundary_width((3.0 * NOISE).into()).unwrap();
+                }
                 let mut filt = Butterworth3::new(g.cutoff.into(), dt).unwrap();
                 let mut tau = Vector3::zeros();
                 let mut rng = Rng::new(11);
@@ -511,11 +581,17 @@ mod tests {
                     );
                     let s = obs.update(&y, &tau);
                     let z = filt.step(&s);
-                    let x2 = obs.x2();
+                    // Section 4.2: with a layer of width delta, the velocity estimate
+                    // x2 + C1 delta LPF(s) and the disturbance M (C3 + (C2 + a C1) delta) LPF(s).
+                    let delta = obs.boundary_width();
+                    let o = &g.observer;
+                    let x2 = obs.x2() + o.c1.component_mul(&delta).component_mul(&z);
+                    let k = o.c3
+                        + (o.c2 + mu.component_div(&m).component_mul(&o.c1)).component_mul(&delta);
                     let law = a - g.k1.component_mul(&(y - p)) - g.k2.component_mul(&(x2 - v));
                     tau = mu.component_mul(&x2) + m.component_mul(&law);
                     if rejection {
-                        tau -= m.component_mul(&g.observer.c3).component_mul(&z);
+                        tau -= m.component_mul(&k).component_mul(&z);
                     }
                     let got = c.step(&y, &p, &v, &a);
                     let scale = 1.0 + tau.amax();

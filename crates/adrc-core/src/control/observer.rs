@@ -1,6 +1,7 @@
-//! Extended state observer with the sign term (eq. 13), explicit and implicit discretizations.
+//! Extended state observer with the sign term (eq. 13): explicit and implicit discretizations,
+//! and the implicit one with a boundary layer (saturation instead of sign).
 //!
-//! See `docs/model.md`, section 4.1, for the update rules implemented here.
+//! See `docs/model.md`, sections 4.1 and 4.2, for the update rules implemented here.
 
 use std::str::FromStr;
 
@@ -18,18 +19,31 @@ pub enum ObserverKind {
     /// Backward Euler with the set-valued sign (chattering-free). The default.
     #[default]
     Implicit,
+    /// Backward Euler with `sat(e / width)` instead of `sign(e)`: a boundary layer whose width
+    /// comes from the declared measurement noise (`docs/model.md`, section 4.2).
+    Boundary,
 }
 
 impl ObserverKind {
     /// The default form: implicit (chattering-free).
     pub const DEFAULT: Self = Self::Implicit;
 
-    /// The option's name: `"explicit"` or `"implicit"`.
+    /// Boundary-layer width per declared noise standard deviation: `width = k sigma`, k = 3
+    /// (`docs/model.md`, section 4.2).
+    pub const BOUNDARY_SIGMAS: f64 = 3.0;
+
+    /// The option's name: `"explicit"`, `"implicit"` or `"boundary"`.
     pub fn name(self) -> &'static str {
         match self {
             Self::Explicit => "explicit",
             Self::Implicit => "implicit",
+            Self::Boundary => "boundary",
         }
+    }
+
+    /// Whether the form is solved implicitly (backward Euler): implicit and boundary.
+    pub fn is_implicit(self) -> bool {
+        !matches!(self, Self::Explicit)
     }
 }
 
@@ -39,13 +53,29 @@ impl FromStr for ObserverKind {
         match s {
             "explicit" => Ok(Self::Explicit),
             "implicit" => Ok(Self::Implicit),
+            "boundary" => Ok(Self::Boundary),
             _ => Err(AdrcError::UnknownOption {
                 name: "observer",
-                expected: "'explicit', 'implicit'",
+                expected: "'explicit', 'implicit', 'boundary'",
                 got: s.to_owned(),
             }),
         }
     }
+}
+
+/// Largest boundary-layer width (m, m, rad): far beyond any sensor's noise, and small enough
+/// that the band's reciprocal stays a normal number.
+pub const MAX_BOUNDARY_WIDTH: f64 = 1e3;
+
+/// Checked boundary-layer widths (m, m, rad): finite, `>= 0`, at most [`MAX_BOUNDARY_WIDTH`].
+///
+/// # Errors
+/// [`AdrcError`] naming `boundary_width`.
+pub fn boundary_width(width: [f64; 3]) -> Result<Vector3<f64>> {
+    for x in each3("boundary_width", width, non_negative)? {
+        crate::error::within("boundary_width", x, 0.0, MAX_BOUNDARY_WIDTH, "(m, m, rad)")?;
+    }
+    Ok(width.into())
 }
 
 /// Observer gains (per axis): C1 (1/s), C2 (1/s²), C3 (m/s² on x, y; rad/s² on theta).
@@ -85,7 +115,9 @@ impl ObserverGains {
 }
 
 /// The per-period constants of the implicit form (section 4.1) for one sample interval:
-/// `g = 1 + a dt`, `A`, `h = C3 dt² / g`, and the reciprocals the step multiplies by.
+/// `g = 1 + a dt`, `A`, `h = C3 dt² / g`, and the reciprocals the step multiplies by; with a
+/// boundary layer of width `delta` (section 4.2), the band `h + A delta` of `|w|` inside which
+/// the saturation is linear, its reciprocal, and `A delta`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Interval {
     pub dt: f64,
@@ -93,11 +125,25 @@ pub(crate) struct Interval {
     pub inv_big_a: Vector3<f64>,
     pub h: Vector3<f64>,
     pub inv_h: Vector3<f64>,
+    pub band: Vector3<f64>,
+    pub inv_band: Vector3<f64>,
+    pub a_delta: Vector3<f64>,
 }
 
 impl Interval {
-    /// The constants for the decay rates `a = mu / M` (1/s) at interval `dt` (s).
+    /// The constants for the decay rates `a = mu / M` (1/s) at interval `dt` (s), without a
+    /// boundary layer.
     pub(crate) fn new(a: &Vector3<f64>, gains: &ObserverGains, dt: f64) -> Self {
+        Self::with_layer(a, gains, dt, &Vector3::zeros())
+    }
+
+    /// [`Self::new`] with a boundary layer of width `delta` (m, m, rad; 0: the sign).
+    pub(crate) fn with_layer(
+        a: &Vector3<f64>,
+        gains: &ObserverGains,
+        dt: f64,
+        delta: &Vector3<f64>,
+    ) -> Self {
         let g = a.map(|ai| 1.0 + ai * dt);
         let big_a = Vector3::from_fn(|i, _| 1.0 + gains.c1[i] * dt + gains.c2[i] * dt * dt / g[i]);
         // A C3 so small that h underflows (or 1/h overflows) acts as C3 = 0.
@@ -109,12 +155,32 @@ impl Interval {
                 0.0
             }
         });
+        let inv_h = h.map(|x| if x > 0.0 { 1.0 / x } else { 0.0 });
+        // Without a layer the band is h itself (bit for bit the implicit form).
+        let a_delta = Vector3::from_fn(|i, _| big_a[i] * delta[i]);
+        let band = Vector3::from_fn(|i, _| {
+            if delta[i] > 0.0 {
+                h[i] + a_delta[i]
+            } else {
+                h[i]
+            }
+        });
+        let inv_band = Vector3::from_fn(|i, _| {
+            if delta[i] > 0.0 {
+                1.0 / band[i]
+            } else {
+                inv_h[i]
+            }
+        });
         Self {
             dt,
             inv_g: g.map(|x| 1.0 / x),
             inv_big_a: big_a.map(|x| 1.0 / x),
             h,
-            inv_h: h.map(|x| if x > 0.0 { 1.0 / x } else { 0.0 }),
+            inv_h,
+            band,
+            inv_band,
+            a_delta,
         }
     }
 }
@@ -127,6 +193,8 @@ pub struct Observer {
     mu: Vector3<f64>,
     a: Vector3<f64>,
     b: Vector3<f64>,
+    /// Boundary-layer width (m, m, rad) of the boundary form; zero otherwise.
+    delta: Vector3<f64>,
     nominal: Interval,
     x1: Vector3<f64>,
     x2: Vector3<f64>,
@@ -150,12 +218,32 @@ impl Observer {
             mu,
             a,
             b: m.map(|x| 1.0 / x),
+            delta: Vector3::zeros(),
             nominal: Interval::new(&a, &gains, dt),
             x1: Vector3::zeros(),
             x2: Vector3::zeros(),
             e_prev: Vector3::zeros(),
             s_prev: Vector3::zeros(),
         })
+    }
+
+    /// The boundary form (section 4.2) with layer width `width` (m, m, rad), each finite and
+    /// `>= 0` (0: the set-valued sign on that axis).
+    ///
+    /// # Errors
+    /// The observer is not of kind [`ObserverKind::Boundary`], or a width is negative, not
+    /// finite or beyond [`MAX_BOUNDARY_WIDTH`].
+    pub fn with_boundary_width(mut self, width: [f64; 3]) -> Result<Self> {
+        if self.kind != ObserverKind::Boundary {
+            return Err(AdrcError::OutOfRange {
+                name: "boundary_width",
+                expected: "used by the boundary observer only".into(),
+                value: width[0],
+            });
+        }
+        self.delta = boundary_width(width)?;
+        self.nominal = Interval::with_layer(&self.a, &self.gains, self.nominal.dt, &self.delta);
+        Ok(self)
     }
 
     /// Sets the estimate to position `y0` and velocity `v0`, with no stored innovation.
@@ -197,7 +285,7 @@ impl Observer {
         let iv = if dt == self.nominal.dt {
             self.nominal
         } else {
-            Interval::new(&self.a, &self.gains, dt)
+            Interval::with_layer(&self.a, &self.gains, dt, &self.delta)
         };
         self.update_with(y, tau_prev, &iv)
     }
@@ -227,6 +315,23 @@ impl Observer {
                     self.e_prev[i] = e;
                 }
             }
+            ObserverKind::Boundary => {
+                for i in 0..3 {
+                    let bt = self.b[i] * tau_prev[i];
+                    let w = y[i] - self.x1[i] - dt * (self.x2[i] + dt * bt) * iv.inv_g[i];
+                    // Inside the band A e = w - (h / delta) e; outside, the sign saturates.
+                    let e = if iv.band[i] > 0.0 && w.abs() <= iv.band[i] {
+                        s[i] = w * iv.inv_band[i];
+                        self.delta[i] * s[i]
+                    } else {
+                        s[i] = sign(w);
+                        (w - iv.h[i] * s[i]) * iv.inv_big_a[i]
+                    };
+                    self.x2[i] = (self.x2[i] + dt * (bt + c2[i] * e + c3[i] * s[i])) * iv.inv_g[i];
+                    self.x1[i] = y[i] - e;
+                    self.e_prev[i] = e;
+                }
+            }
             ObserverKind::Implicit => {
                 for i in 0..3 {
                     let (inv_g, h) = (iv.inv_g[i], iv.h[i]);
@@ -252,6 +357,10 @@ impl Observer {
     /// Nominal period (s).
     pub fn dt(&self) -> f64 {
         self.nominal.dt
+    }
+    /// Boundary-layer width (m, m, rad); zero unless the form is the boundary one.
+    pub fn boundary_width(&self) -> Vector3<f64> {
+        self.delta
     }
     /// Discretization in use.
     pub fn kind(&self) -> ObserverKind {
@@ -286,8 +395,15 @@ mod tests {
     /// A robot at rest under a constant force: the observer must hold its state.
     #[test]
     fn rest_is_a_fixed_point() {
-        for kind in [ObserverKind::Explicit, ObserverKind::Implicit] {
+        for kind in [
+            ObserverKind::Explicit,
+            ObserverKind::Implicit,
+            ObserverKind::Boundary,
+        ] {
             let mut o = Observer::new(&Robot::paper(), ObserverGains::paper(), 1e-3, kind).unwrap();
+            if kind == ObserverKind::Boundary {
+                o = o.with_boundary_width([3e-5; 3]).unwrap();
+            }
             let y = Vector3::new(0.1, -0.2, 0.3);
             o.reset(&y, &Vector3::zeros());
             for _ in 0..100 {
@@ -326,6 +442,17 @@ mod tests {
             ObserverKind::Explicit
         );
         assert!("euler".parse::<ObserverKind>().is_err());
+        assert_eq!(
+            "boundary".parse::<ObserverKind>().unwrap(),
+            ObserverKind::Boundary
+        );
+        let o = Observer::new(
+            &Robot::paper(),
+            ObserverGains::paper(),
+            1e-3,
+            ObserverKind::Implicit,
+        );
+        assert!(o.unwrap().with_boundary_width([1e-5; 3]).is_err());
         assert!(ObserverGains::new([1.0; 3], [1.0; 3], [-1.0, 0.0, 0.0]).is_err());
     }
 }

@@ -13,9 +13,9 @@ use crate::error::{AdrcError, Result};
 use crate::model::Robot;
 
 /// Version of the layout; bumped whenever it changes.
-pub const SNAPSHOT_VERSION: f64 = 3.0;
+pub const SNAPSHOT_VERSION: f64 = 4.0;
 /// Number of values in a snapshot.
-pub const SNAPSHOT_LEN: usize = 1 + 9 + 18 + 3 + 4 + 15 + 6 + 9 + 5 + 12;
+pub const SNAPSHOT_LEN: usize = 1 + 9 + 18 + 3 + 4 + 15 + 6 + 9 + 5 + 12 + 3;
 
 fn push(out: &mut Vec<f64>, v: &Vector3<f64>) {
     out.extend_from_slice(v.as_slice());
@@ -85,6 +85,7 @@ impl Controller {
         let kind = match self.options.observer {
             ObserverKind::Explicit => 0.0,
             ObserverKind::Implicit => 1.0,
+            ObserverKind::Boundary => 2.0,
         };
         out.extend_from_slice(&[
             self.options.dt,
@@ -119,6 +120,8 @@ impl Controller {
         for v in [&rate, &jerk, &f, &r] {
             push(&mut out, v);
         }
+        // Version 4: the options added since, at the end (the earlier offsets are unchanged).
+        push(&mut out, &self.options.noise);
         out
     }
 
@@ -148,12 +151,21 @@ impl Controller {
         let (cutoff, k1, k2) = (rd.three(), rd.three(), rd.three());
         let gains = Gains::new(c1, c2, c3, cutoff, k1, k2)?;
         let dt = rd.one();
-        let observer = if flag("observer", rd.one())? {
-            ObserverKind::Implicit
-        } else {
-            ObserverKind::Explicit
+        let observer = match rd.one() {
+            0.0 => ObserverKind::Explicit,
+            1.0 => ObserverKind::Implicit,
+            2.0 => ObserverKind::Boundary,
+            x => {
+                return Err(AdrcError::OutOfRange {
+                    name: "observer",
+                    expected: "0 (explicit), 1 (implicit) or 2 (boundary)".into(),
+                    value: x,
+                })
+            }
         };
         let rejection = flag("rejection", rd.one())?;
+        let tail = SNAPSHOT_LEN - 3;
+        let noise = Vector3::new(data[tail], data[tail + 1], data[tail + 2]);
         let mut c = Controller::new(
             robot,
             gains,
@@ -161,6 +173,7 @@ impl Controller {
                 dt,
                 observer,
                 rejection,
+                noise,
             },
         )?;
         let policy = FaultPolicy {
@@ -239,8 +252,18 @@ mod tests {
 
     #[test]
     fn round_trip_continues_bit_identically() {
-        let mut a =
-            Controller::new(Robot::paper(), Gains::paper(), ControllerOptions::default()).unwrap();
+        let boundary = ControllerOptions {
+            observer: ObserverKind::Boundary,
+            noise: Vector3::new(1e-5, 2e-5, 1e-4),
+            ..Default::default()
+        };
+        for opts in [ControllerOptions::default(), boundary] {
+            round_trip(opts);
+        }
+    }
+
+    fn round_trip(opts: ControllerOptions) {
+        let mut a = Controller::new(Robot::paper(), Gains::paper(), opts).unwrap();
         let z = Vector3::zeros();
         for k in 0..500 {
             let y = Vector3::new(1e-4 * k as f64, -2e-4 * k as f64, 1e-5);

@@ -16,7 +16,7 @@
 //! `1 + MARGINAL` (marginal poles on the unit circle, e.g. no position feedback, stay allowed).
 //! That each regime is stable is necessary for the switched loop; it is the condition checked.
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, Vector3};
 
 use super::butterworth::Biquad;
 use super::gains::Gains;
@@ -40,6 +40,8 @@ struct Axis {
     q: Biquad,
     dt: f64,
     rejection: bool,
+    /// Boundary-layer width (m, m, rad); 0 without a layer.
+    delta: f64,
 }
 
 /// Exact zero-order-hold discretization of `M qdd + mu qd = tau` over `dt`:
@@ -114,6 +116,55 @@ impl Axis {
         ]
     }
 
+    /// Boundary form inside the layer (section 4.2): state `(q, qd, x1, x2, tau_prev, z1, z2)`,
+    /// with `s = w / (h + A delta)`, `e = delta s`, the filter on `s`, and the law on the
+    /// corrected velocity `x2 + C1 delta yf` and disturbance `M (C3 + (C2 + a C1) delta) yf`.
+    fn boundary_layer(&self, v: &[f64; 7]) -> [f64; 7] {
+        let [q, qd, x1, x2, tp, z1, z2] = *v;
+        let (phi, alpha, beta, gamma) = zoh(self.m, self.mu, self.dt);
+        let (dt, b) = (self.dt, 1.0 / self.m);
+        let g = 1.0 + self.mu * b * dt;
+        let big_a = 1.0 + self.c1 * dt + self.c2 * dt * dt / g;
+        let w = q - x1 - dt * (x2 + dt * b * tp) / g;
+        let band = self.c3 * dt * dt / g + big_a * self.delta;
+        let s = w / band;
+        let e = self.delta * s;
+        let x2n = (x2 + dt * (b * tp + self.c2 * e + self.c3 * s)) / g;
+        let f = &self.q;
+        let yf = f.b0 * s + z1;
+        let kappa = self.mu - self.m * self.k2;
+        let rej = if self.rejection {
+            self.m * (self.c3 + (self.c2 + self.mu * b * self.c1) * self.delta)
+        } else {
+            0.0
+        };
+        let tau = kappa * (x2n + self.c1 * self.delta * yf) - self.m * self.k1 * q - rej * yf;
+        [
+            q + alpha * qd + beta * tau,
+            phi * qd + gamma * tau,
+            q - e,
+            x2n,
+            tau,
+            f.b1 * s - f.a1 * yf + z2,
+            f.b2 * s - f.a2 * yf,
+        ]
+    }
+
+    /// The boundary observer alone inside the layer, measurement and force zero: state
+    /// `(x1, x2)` (its error dynamics when the model is exact).
+    #[cfg(test)]
+    fn layer_observer(&self, v: &[f64; 2]) -> [f64; 2] {
+        let [x1, x2] = *v;
+        let (dt, b) = (self.dt, 1.0 / self.m);
+        let g = 1.0 + self.mu * b * dt;
+        let big_a = 1.0 + self.c1 * dt + self.c2 * dt * dt / g;
+        let w = -x1 - dt * x2 / g;
+        let band = self.c3 * dt * dt / g + big_a * self.delta;
+        let e = self.delta * w / band;
+        let x2n = (x2 + dt * (self.c2 * e + self.c3 * w / band)) / g;
+        [-e, x2n]
+    }
+
     /// Explicit form: state `(q, qd, x1, x2, e_prev, tau_prev)`.
     fn explicit(&self, v: &[f64; 6]) -> [f64; 6] {
         let [q, qd, x1, x2, ep, tp] = *v;
@@ -167,12 +218,80 @@ pub fn spectral_radius(
     dt: f64,
     observer: ObserverKind,
     rejection: bool,
+    width: &Vector3<f64>,
 ) -> Result<[f64; 3]> {
-    let (m, mu) = (robot.inertia(), robot.friction());
     let mut out = [0.0; 3];
     for (i, r) in out.iter_mut().enumerate() {
+        let ax = axis(robot, gains, dt, rejection, width, i)?;
+        *r = match observer {
+            ObserverKind::Explicit => radius(|v| ax.explicit(v)),
+            ObserverKind::Implicit => implicit_radius(&ax),
+            ObserverKind::Boundary if ax.delta > 0.0 => {
+                radius(|v| ax.implicit_saturated(v)).max(radius(|v| ax.boundary_layer(v)))
+            }
+            ObserverKind::Boundary => implicit_radius(&ax),
+        };
+    }
+    Ok(out)
+}
+
+/// The implicit form's regimes: saturated, and sliding when C3 > 0.
+fn implicit_radius(ax: &Axis) -> f64 {
+    let sat = radius(|v| ax.implicit_saturated(v));
+    // With C3 = 0 there is no sliding regime.
+    if ax.c3 > 0.0 {
+        sat.max(radius(|v| ax.implicit_sliding(v)))
+    } else {
+        sat
+    }
+}
+
+/// Per axis, the two eigenvalues `(re, im)` of the boundary observer's one-period map inside
+/// the layer (`docs/model.md`, section 4.2): `z = 1 / (1 - lambda dt)` for the roots `lambda` of
+/// `lambda² + (C1 + a) lambda + a C1 + C2 + C3 / delta` (backward Euler of the linear observer
+/// with the layer's gain `C3 / delta` added to C2). Closed form, checked against the map in the
+/// tests.
+pub fn layer_observer_eigenvalues(
+    robot: &Robot,
+    gains: &Gains,
+    dt: f64,
+    width: &Vector3<f64>,
+) -> [[(f64, f64); 2]; 3] {
+    let (m, mu) = (robot.inertia(), robot.friction());
+    let o = &gains.observer;
+    std::array::from_fn(|i| {
+        let a = mu[i] / m[i];
+        let k = a * o.c1[i] + o.c2[i] + o.c3[i] / width[i];
+        let (p, disc) = (o.c1[i] + a, (o.c1[i] + a).powi(2) - 4.0 * k);
+        // lambda = (-p +- sqrt(disc)) / 2; z = 1 / (1 - lambda dt), complex division.
+        let z = |re: f64, im: f64| {
+            let (dr, di) = (1.0 - re * dt, -im * dt);
+            let n = dr * dr + di * di;
+            (dr / n, -di / n)
+        };
+        if disc >= 0.0 {
+            let r = disc.sqrt();
+            [z(0.5 * (-p + r), 0.0), z(0.5 * (-p - r), 0.0)]
+        } else {
+            let r = (-disc).sqrt();
+            [z(-0.5 * p, 0.5 * r), z(-0.5 * p, -0.5 * r)]
+        }
+    })
+}
+
+/// The constants of axis `i`.
+fn axis(
+    robot: &Robot,
+    gains: &Gains,
+    dt: f64,
+    rejection: bool,
+    width: &Vector3<f64>,
+    i: usize,
+) -> Result<Axis> {
+    let (m, mu) = (robot.inertia(), robot.friction());
+    {
         let o = &gains.observer;
-        let ax = Axis {
+        Ok(Axis {
             m: m[i],
             mu: mu[i],
             c1: o.c1[i],
@@ -183,21 +302,9 @@ pub fn spectral_radius(
             q: Biquad::butterworth(gains.cutoff[i], dt)?,
             dt,
             rejection,
-        };
-        *r = match observer {
-            ObserverKind::Explicit => radius(|v| ax.explicit(v)),
-            ObserverKind::Implicit => {
-                let sat = radius(|v| ax.implicit_saturated(v));
-                // With C3 = 0 there is no sliding regime.
-                if ax.c3 > 0.0 {
-                    sat.max(radius(|v| ax.implicit_sliding(v)))
-                } else {
-                    sat
-                }
-            }
-        };
+            delta: width[i],
+        })
     }
-    Ok(out)
 }
 
 /// Refuses gains whose closed loop is unstable at `dt` (module documentation), naming the axis,
@@ -211,8 +318,9 @@ pub fn check(
     dt: f64,
     observer: ObserverKind,
     rejection: bool,
+    width: &Vector3<f64>,
 ) -> Result<()> {
-    let rho = spectral_radius(robot, gains, dt, observer, rejection)?;
+    let rho = spectral_radius(robot, gains, dt, observer, rejection, width)?;
     // NaN radii count as unstable.
     let Some(i) = (0..3).find(|&i| rho[i].is_nan() || rho[i] > 1.0 + MARGINAL) else {
         return Ok(());
@@ -221,7 +329,7 @@ pub fn check(
     let stable = |k2: f64| {
         let mut g = *gains;
         g.k2[i] = k2;
-        spectral_radius(robot, &g, dt, observer, rejection)
+        spectral_radius(robot, &g, dt, observer, rejection, width)
             .map(|r| r[i] <= 1.0 + MARGINAL)
             .unwrap_or(false)
     };
@@ -273,12 +381,14 @@ pub fn check(
 mod tests {
     use super::*;
 
+    const Z: Vector3<f64> = Vector3::new(0.0, 0.0, 0.0);
+
     fn radius_with_k2(k2: f64, kind: ObserverKind) -> f64 {
         let g = Gains {
             k2: nalgebra::Vector3::repeat(k2),
             ..Gains::paper()
         };
-        spectral_radius(&Robot::paper(), &g, 1e-3, kind, true).unwrap()[0]
+        spectral_radius(&Robot::paper(), &g, 1e-3, kind, true, &Z).unwrap()[0]
     }
 
     /// The velocity loop `e2' = (1 - K2 dt) e2` (+ O(K1 dt²)) is stable for `K2 dt < 2`.
@@ -293,7 +403,8 @@ mod tests {
             &Gains::paper(),
             1e-3,
             ObserverKind::Implicit,
-            true
+            true,
+            &Z
         )
         .is_ok());
     }
@@ -303,12 +414,13 @@ mod tests {
     fn explicit_observer_needs_c1_dt_below_two() {
         let mut g = Gains::paper();
         g.observer.c1 = nalgebra::Vector3::repeat(2500.0);
-        let r = spectral_radius(&Robot::paper(), &g, 1e-3, ObserverKind::Explicit, true).unwrap();
+        let r =
+            spectral_radius(&Robot::paper(), &g, 1e-3, ObserverKind::Explicit, true, &Z).unwrap();
         assert!(r[0] > 1.0);
-        let e = check(&Robot::paper(), &g, 1e-3, ObserverKind::Explicit, true).unwrap_err();
+        let e = check(&Robot::paper(), &g, 1e-3, ObserverKind::Explicit, true, &Z).unwrap_err();
         assert!(e.to_string().contains("C1 dt < 2"), "{e}");
         // The implicit form is unconditionally stable in C1.
-        assert!(check(&Robot::paper(), &g, 1e-3, ObserverKind::Implicit, true).is_ok());
+        assert!(check(&Robot::paper(), &g, 1e-3, ObserverKind::Implicit, true, &Z).is_ok());
     }
 
     #[test]
@@ -317,7 +429,7 @@ mod tests {
             k2: nalgebra::Vector3::repeat(2500.0),
             ..Gains::paper()
         };
-        let e = check(&Robot::paper(), &g, 1e-3, ObserverKind::Implicit, true).unwrap_err();
+        let e = check(&Robot::paper(), &g, 1e-3, ObserverKind::Implicit, true, &Z).unwrap_err();
         let s = e.to_string();
         assert!(
             s.contains("largest stable K2 on x is 2000")
@@ -335,8 +447,60 @@ mod tests {
             k2: nalgebra::Vector3::zeros(),
             ..Gains::paper()
         };
-        let r = spectral_radius(&Robot::paper(), &g, 1e-3, ObserverKind::Implicit, true).unwrap();
+        let r =
+            spectral_radius(&Robot::paper(), &g, 1e-3, ObserverKind::Implicit, true, &Z).unwrap();
         assert!(r.iter().all(|x| (x - 1.0).abs() < MARGINAL), "{r:?}");
-        assert!(check(&Robot::paper(), &g, 1e-3, ObserverKind::Implicit, true).is_ok());
+        assert!(check(&Robot::paper(), &g, 1e-3, ObserverKind::Implicit, true, &Z).is_ok());
+    }
+
+    /// Inside the layer the boundary observer is linear: the eigenvalues of its map built on
+    /// unit vectors are the closed form `1 / (1 - lambda dt)` of `layer_observer_eigenvalues`.
+    #[test]
+    fn layer_eigenvalues_match_the_closed_form() {
+        let (r, g, dt) = (Robot::paper(), Gains::paper(), 1e-3);
+        for width in [1e-6, 3e-5, 1.5e-4, 1e-2] {
+            let w = Vector3::repeat(width);
+            let closed = layer_observer_eigenvalues(&r, &g, dt, &w);
+            for (i, pair) in closed.iter().enumerate() {
+                let ax = axis(&r, &g, dt, true, &w, i).unwrap();
+                let mut a = nalgebra::Matrix2::<f64>::zeros();
+                for j in 0..2 {
+                    let mut e = [0.0; 2];
+                    e[j] = 1.0;
+                    let col = ax.layer_observer(&e);
+                    a[(0, j)] = col[0];
+                    a[(1, j)] = col[1];
+                }
+                // Same trace and determinant as the closed-form pair.
+                let (z0, z1) = (pair[0], pair[1]);
+                let tr = z0.0 + z1.0;
+                let det = z0.0 * z1.0 - z0.1 * z1.1;
+                assert!((a.trace() - tr).abs() < 1e-12, "{width} {i}");
+                assert!((a.determinant() - det).abs() < 1e-12, "{width} {i}");
+                assert!(z0.0.hypot(z0.1) < 1.0 && z1.0.hypot(z1.1) < 1.0);
+            }
+        }
+    }
+
+    /// The boundary form keeps the velocity-loop limit `K2 dt < 2`, and a zero width is the
+    /// implicit form exactly.
+    #[test]
+    fn boundary_form_has_the_same_k2_limit() {
+        let w = Vector3::repeat(1.5e-4);
+        for (k2, stable) in [(1990.0, true), (2010.0, false)] {
+            let g = Gains {
+                k2: Vector3::repeat(k2),
+                ..Gains::paper()
+            };
+            let r = spectral_radius(&Robot::paper(), &g, 1e-3, ObserverKind::Boundary, true, &w)
+                .unwrap()[0];
+            assert_eq!(r <= 1.0 + MARGINAL, stable, "{k2}: {r}");
+        }
+        let g = Gains::from_bandwidth([20.0; 3], [1.0; 3]).unwrap();
+        let (rb, ri) = (
+            spectral_radius(&Robot::paper(), &g, 1e-3, ObserverKind::Boundary, true, &Z).unwrap(),
+            spectral_radius(&Robot::paper(), &g, 1e-3, ObserverKind::Implicit, true, &Z).unwrap(),
+        );
+        assert_eq!(rb, ri);
     }
 }
