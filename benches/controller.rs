@@ -139,6 +139,20 @@ fn bench(c: &mut Criterion) {
             });
         }
     }
+    // Latency compensation (docs/model.md 6.1): 2 and 20 periods declared.
+    for latency in [2, 20] {
+        let opts = ControllerOptions {
+            latency,
+            ..Default::default()
+        };
+        let mut ctrl = Controller::new(robot, gains, opts).unwrap();
+        group.bench_function(format!("implicit_latency_{latency}"), |b| {
+            b.iter(|| {
+                k = (k + 1) & 4095;
+                black_box(ctrl.step(black_box(&ys[k]), &target, &z, &z))
+            })
+        });
+    }
     let mut floor = Scalar::new(&robot, &gains, common::DT);
     let ys_arr: Vec<[f64; 3]> = ys.iter().map(|v| (*v).into()).collect();
     let (t, zz) = ([-0.2, 0.2, 0.0], [0.0; 3]);

@@ -243,7 +243,8 @@ def test_noise_is_kept_out_of_the_disturbance_estimate(plant, sigma):
 
 
 def test_config_and_cli_select_the_boundary_observer(tmp_path):
-    """``[controller] observer = "boundary"`` with ``noise``; the CLI's --declared-noise."""
+    """``[controller] observer = "boundary"`` with ``noise``, and ``latency``; the CLI's
+    --declared-noise and --latency."""
     import json
     import subprocess
     import sys
@@ -259,8 +260,12 @@ def test_config_and_cli_select_the_boundary_observer(tmp_path):
         config.from_dict({"controller": {"noise": 1e-5}})  # implicit: not used
     js = tmp_path / "out.json"
     args = ["compare", "--profiles", "cubic", "--duration", "1", "--settle", "0.2",
-            "--observer", "boundary", "--declared-noise", "1e-5", "1e-5", "1e-4",
+            "--observer", "boundary", "--declared-noise", "1e-5", "1e-5", "1e-4", "--latency", "2",
             "--json", str(js), "--quiet"]  # fmt: skip
     subprocess.run([sys.executable, "-m", "mecanum_adrc", *args], check=True)
     got = json.loads(js.read_text())["config"]["controller"]
     assert got["observer"] == "boundary" and got["noise"] == [1e-5, 1e-5, 1e-4]
+    assert got["latency"] == 2  # docs/model.md 6.1, tests/test_latency.py
+    assert config.from_dict({"controller": {"latency": 3}}).make_controller().latency == 3
+    with pytest.raises(ValueError, match="latency"):
+        config.from_dict({"controller": {"latency": 100}})

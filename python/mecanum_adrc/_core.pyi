@@ -348,6 +348,11 @@ class Controller:
     noise : float or sequence of 3, optional
         Declared standard deviation of the measurement noise (m, m, rad), per axis; sets the
         boundary observer's layer width (required to be zero, i.e. left out, with the others).
+    latency : int
+        Declared measurement latency in control periods, 0-64 (default 0): the measurement of
+        a step is the pose that many periods earlier. The observer runs on it with the force
+        sent then, and the law on the pose predicted for now with the nominal model and the
+        forces sent since (docs/model.md, section 6.1).
     strict : bool
         Raise on an invalid or gated measurement instead of holding (default False).
     dt_min, dt_max : float
@@ -378,6 +383,7 @@ class Controller:
         shaping_rate: _PerAxis | None = None,
         shaping_jerk: _PerAxis | None = None,
         noise: _PerAxis | None = None,
+        latency: int | None = 0,
     ) -> Controller: ...
     def set_shaping(self, rate: _PerAxis | None = None, jerk: _PerAxis | None = None) -> None:
         """Actuator-signal shaping (the paper's future work 3): rate (N/s; N m/s on theta) and
@@ -499,6 +505,13 @@ class Controller:
     @property
     def noise(self) -> _F:
         """Declared measurement-noise standard deviation (m, m, rad); zero unless declared."""
+    @property
+    def latency(self) -> int:
+        """Declared measurement latency (control periods; 0: none)."""
+    @property
+    def predicted_pose(self) -> _F:
+        """The pose predicted for now from the delayed estimate (m, m, rad), what the law uses
+        with a declared latency; ``x1_hat`` without one."""
     @property
     def boundary_width(self) -> _F:
         """Boundary-layer width ``BOUNDARY_SIGMAS * noise`` of the boundary observer (m, m,

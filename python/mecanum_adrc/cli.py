@@ -89,6 +89,12 @@ def _parser() -> argparse.ArgumentParser:
         metavar=("SX", "SY", "STHETA"),
         help="pose-noise standard deviation declared to the boundary observer (m, m, rad)",
     )
+    c.add_argument(
+        "--latency",
+        type=int,
+        metavar="PERIODS",
+        help="declared measurement latency the controller compensates (control periods)",
+    )
     c.add_argument("--no-rejection", action="store_true", help="turn disturbance rejection off")
     c.add_argument(
         "--no-anti-windup",
@@ -200,6 +206,8 @@ def _apply_overrides(cfg: Config, args: argparse.Namespace) -> Config:
         ctrl_kw["observer"] = args.observer
     if args.declared_noise is not None:
         ctrl_kw["noise"] = tuple(args.declared_noise)
+    if args.latency is not None:
+        ctrl_kw["latency"] = args.latency
     if args.no_rejection:
         ctrl_kw["rejection"] = False
     new = dataclasses.replace(

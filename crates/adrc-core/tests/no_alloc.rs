@@ -47,7 +47,11 @@ fn controller_and_plant_steps_do_not_allocate() {
         ObserverKind::Explicit,
         ObserverKind::Boundary,
     ] {
-        for integrator in [Integrator::Rk4, Integrator::SemiImplicitEuler] {
+        for (integrator, latency) in [
+            (Integrator::Rk4, 0),
+            (Integrator::SemiImplicitEuler, 0),
+            (Integrator::Rk4, 5),
+        ] {
             for d in &disturbances {
                 let noise = if observer == ObserverKind::Boundary {
                     Vector3::new(1e-5, 1e-5, 1e-4)
@@ -57,6 +61,7 @@ fn controller_and_plant_steps_do_not_allocate() {
                 let opts = ControllerOptions {
                     observer,
                     noise,
+                    latency,
                     ..Default::default()
                 };
                 let mut c = Controller::new(robot, Gains::paper(), opts).unwrap();
@@ -84,9 +89,14 @@ fn controller_and_plant_steps_do_not_allocate() {
                     let t = (k as f64 + 0.2 * ((k % 5) as f64 - 2.0) / 2.0) * 1e-3;
                     let tau = c.step_at(&y, &target, &z, &z, Some(t)).unwrap();
                     sum += tau[0];
+                    c.set_applied_force(&(0.9 * tau));
                 }
                 let after = ALLOCATIONS.load(Ordering::SeqCst);
-                assert_eq!(after - before, 0, "{observer:?} {integrator:?} {d:?}");
+                assert_eq!(
+                    after - before,
+                    0,
+                    "{observer:?} {integrator:?} {latency} {d:?}"
+                );
                 assert!(sum.is_finite());
             }
         }

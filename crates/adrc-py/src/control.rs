@@ -6,7 +6,8 @@ use numpy::{PyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use crate::args::{
-    n, Flag, Limit, Obj, PerAxis, PerAxisLimit, Real, Rows3, Rows3Any, Text, Vec3, Vec3Any, Wraps,
+    n, Count, Flag, Limit, Obj, PerAxis, PerAxisLimit, Real, Rows3, Rows3Any, Text, Vec3, Vec3Any,
+    Wraps,
 };
 use crate::convert::{array, array_n3, check_real_dtype, out3, real, write3};
 use crate::errors::{core, in_use};
@@ -108,10 +109,10 @@ impl PyController {
     #[new]
     #[pyo3(signature = (robot=None, gains=None, dt=None, *, observer=None, rejection=None,
         strict=None, dt_min=None, dt_max=None, innovation_gate=None, shaping_rate=None,
-        shaping_jerk=None, noise=None),
+        shaping_jerk=None, noise=None, latency=None),
         text_signature = "(robot=None, gains=None, dt=0.001, *, observer='implicit', \
         rejection=True, strict=False, dt_min=None, dt_max=None, innovation_gate=None, \
-        shaping_rate=None, shaping_jerk=None, noise=None)")]
+        shaping_rate=None, shaping_jerk=None, noise=None, latency=0)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         robot: Option<Obj<PyRobot, n::robot>>,
@@ -126,6 +127,7 @@ impl PyController {
         shaping_rate: Option<PerAxisLimit<n::shaping_rate>>,
         shaping_jerk: Option<PerAxisLimit<n::shaping_jerk>>,
         noise: Option<PerAxis<n::noise>>,
+        latency: Option<Count<n::latency>>,
     ) -> PyResult<Self> {
         let robot = robot.map_or_else(Robot::paper, |r| r.0);
         let gains = gains.map_or_else(Gains::paper, |g| g.0);
@@ -134,6 +136,8 @@ impl PyController {
             observer: observer.map_or(Ok(ObserverKind::DEFAULT), |o| core(o.0.parse()))?,
             rejection: rejection.is_none_or(|r| r.0),
             noise: noise.map_or([0.0; 3], |x| x.0).into(),
+            // A count beyond usize is beyond the core's limit too: it refuses it by name.
+            latency: latency.map_or(0, |x| usize::try_from(x.0).unwrap_or(usize::MAX)),
         };
         let mut inner = core(Controller::new(robot, gains, options))?;
         let policy = policy_from(*inner.policy(), strict, dt_min, dt_max, innovation_gate);
@@ -371,6 +375,17 @@ impl PyController {
     #[getter]
     fn noise<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.options().noise.as_slice())
+    }
+    /// Declared measurement latency (control periods; 0: none).
+    #[getter]
+    fn latency(&self) -> usize {
+        self.inner.latency()
+    }
+    /// Pose predicted for now from the delayed estimate (m, m, rad): what the law uses with a
+    /// declared latency; x1_hat without one.
+    #[getter]
+    fn predicted_pose<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.inner.predicted_pose().as_slice())
     }
     /// Boundary-layer width of the boundary observer, 3 x noise (m, m, rad); zero otherwise.
     #[getter]

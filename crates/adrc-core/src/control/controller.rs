@@ -6,6 +6,7 @@ use nalgebra::Vector3;
 use super::faults::{self, status, FaultPolicy};
 use super::gains::{ControllerOptions, Gains};
 use super::kernel::{self, axes, lanes, Coeffs, Inputs, State};
+use super::latency::{self, Delay};
 use super::shaping::Shaper;
 use super::stability;
 use crate::error::{finite, period, within, AdrcError, Result, MAX_SIGNAL};
@@ -22,6 +23,8 @@ pub struct Controller {
     pub(super) coeffs: Coeffs,
     /// Boundary-layer width (m, m, rad) of the boundary observer; zero otherwise.
     pub(super) width: Vector3<f64>,
+    /// Latency compensation: the ring of sent forces and the predictor.
+    pub(super) delay: Delay,
     /// Observer, filter and output state (see `kernel`).
     pub(super) state: State,
     /// Run the AVX copy of the kernel.
@@ -45,6 +48,7 @@ impl Controller {
         let dt = period("dt", options.dt)?;
         let policy = FaultPolicy::for_period(dt);
         let width = options.boundary_width()?;
+        let delay = Delay::new(&robot, dt, latency::latency(options.latency)?);
         stability::check(
             &robot,
             &gains,
@@ -62,6 +66,7 @@ impl Controller {
             policy,
             coeffs,
             width,
+            delay,
             state: State::default(),
             simd: kernel::simd_available(),
             shaper: Shaper::off(),
@@ -82,6 +87,9 @@ impl Controller {
             ..State::default()
         };
         self.sync_prediction();
+        self.delay.clear();
+        self.delay.q = self.state.x1;
+        self.delay.v = self.state.x2;
         self.shaper.set_state(Vector3::zeros(), Vector3::zeros());
         self.t_last = f64::NAN;
         self.pending = 0.0;
@@ -227,6 +235,11 @@ impl Controller {
                 status::MEASUREMENT_INVALID
             };
             self.status = flag | (self.status & status::DIVERGED);
+            if self.delay.is_on() {
+                // The held force is sent again: the ring counts periods.
+                let tau = self.state.tau;
+                self.delay.push(&tau);
+            }
             return Ok(self.last_force());
         }
         let dt = raw_dt.clamp(self.policy.dt_min, self.policy.dt_max);
@@ -270,6 +283,11 @@ impl Controller {
         }
         let held = self.state.tau;
         let c = other.unwrap_or(&self.coeffs);
+        if self.delay.is_on() {
+            // The observer's period ended d periods ago: the force sent then.
+            self.state.tau = self.delay.ago(self.delay.periods);
+            self.state.pred = c.prediction(&self.state);
+        }
         kernel::step(
             self.options.observer,
             self.simd,
@@ -277,10 +295,40 @@ impl Controller {
             &mut self.state,
             &Inputs { y, p, v, a },
         );
+        if self.delay.is_on() {
+            self.compensate(y);
+        }
         let t = &self.state.tau;
         // x * 0 is 0 for every finite x and NaN for inf and NaN: one compare for three lanes.
         if t[0] * 0.0 + t[1] * 0.0 + t[2] * 0.0 != 0.0 {
             self.diverged(held);
+        }
+    }
+
+    /// Latency: the kernel's law used the delayed measurement and velocity estimate; move it to
+    /// the pose and mean velocity predicted for now (section 6.1; the law is affine in both).
+    fn compensate(&mut self, y: &Vector3<f64>) {
+        let st = &self.state;
+        let c = &self.coeffs;
+        let mut vbar = st.x2;
+        let mut extra = [0.0; kernel::LANES];
+        for i in 0..3 {
+            vbar[i] += c.vgain[i] * st.yf[i];
+            if self.options.rejection {
+                extra[i] = c.mc3[i] * st.yf[i];
+            }
+        }
+        let (q, v) = self.delay.predict(&st.x1, &vbar, &extra);
+        let y = lanes(y);
+        let mut dq = [0.0; kernel::LANES];
+        let mut dv = [0.0; kernel::LANES];
+        for i in 0..3 {
+            dq[i] = q[i] - y[i];
+            dv[i] = v[i] - vbar[i];
+        }
+        let shift = c.law_shift(&dq, &dv);
+        for (t, s) in self.state.tau.iter_mut().zip(shift) {
+            *t += s;
         }
     }
 
@@ -290,6 +338,15 @@ impl Controller {
     fn diverged(&mut self, held: kernel::Lanes) {
         self.state.tau = held;
         self.status |= status::DIVERGED;
+    }
+
+    /// After a step with latency: the force sent is recorded (after shaping).
+    #[inline]
+    fn record_sent(&mut self) {
+        if self.delay.is_on() {
+            let tau = self.state.tau;
+            self.delay.push(&tau);
+        }
     }
 
     /// After the kernel: shaping, and the prediction recomputed when the output was changed
@@ -303,6 +360,7 @@ impl Controller {
         } else if recompute {
             self.sync_prediction();
         }
+        self.record_sent();
         axes(&self.state.tau)
     }
 
@@ -413,6 +471,9 @@ impl Controller {
     pub fn set_applied_force(&mut self, tau: &Vector3<f64>) {
         self.state.tau = lanes(tau);
         self.sync_prediction();
+        if self.delay.is_on() {
+            self.delay.replace_last(&self.state.tau);
+        }
     }
 
     /// The robot model in use.
@@ -426,6 +487,19 @@ impl Controller {
     /// The options in use.
     pub fn options(&self) -> &ControllerOptions {
         &self.options
+    }
+    /// Declared measurement latency (periods; 0: none).
+    pub fn latency(&self) -> usize {
+        self.delay.periods
+    }
+    /// The pose predicted for now from the delayed estimate (m, m, rad; section 6.1): with a
+    /// declared latency, what the law uses; without, the position estimate.
+    pub fn predicted_pose(&self) -> Vector3<f64> {
+        if self.delay.is_on() {
+            axes(&self.delay.q)
+        } else {
+            self.position_estimate()
+        }
     }
     /// Boundary-layer width of the boundary observer (m, m, rad; `docs/model.md`, section
     /// 4.2); zero with the other observers.

@@ -115,6 +115,10 @@ pub struct ControllerOptions {
     /// observer's layer width `ObserverKind::BOUNDARY_SIGMAS * noise` (`docs/model.md`,
     /// section 4.2). Zero (the default) with the other observers.
     pub noise: Vector3<f64>,
+    /// Declared measurement latency (whole control periods, at most
+    /// [`super::latency::MAX_LATENCY`]): the measurement of step k is the pose of step k - d;
+    /// the controller predicts over it (`docs/model.md`, section 6.1). 0 (default): none.
+    pub latency: usize,
 }
 
 impl ControllerOptions {
@@ -151,6 +155,7 @@ impl Default for ControllerOptions {
             observer: ObserverKind::DEFAULT,
             rejection: true,
             noise: Vector3::zeros(),
+            latency: 0,
         }
     }
 }

@@ -79,6 +79,9 @@ pub(super) struct Coeffs {
     /// `M C3`: the disturbance estimate is `M C3 yf`. With a boundary layer of width delta,
     /// `M (C3 + (C2 + a C1) delta)` (section 4.2).
     pub mc3: Lanes,
+    /// The boundary form's velocity correction `C1 delta` (the law's velocity estimate is
+    /// `x2 + vgain yf`); 0 without a layer.
+    pub vgain: Lanes,
     /// The law's coefficient of `yf`: `mc3` with rejection on, 0 with it off; with a boundary
     /// layer minus `kappa C1 delta` (the velocity estimate's correction `C1 delta yf`).
     mc3r: Lanes,
@@ -174,6 +177,7 @@ impl Coeffs {
             mk1: lane(&|i| m3[i] * gains.k1[i]),
             mk2: lane(&|i| m3[i] * gains.k2[i]),
             mc3,
+            vgain: lane(&|i| o.c1[i] * width[i]),
             mc3r,
             ak: lane(&|i| alpha[i] + beta[i] * kappa[i]),
             bm: lane(&|i| beta[i] * mc3r[i]),
@@ -191,6 +195,17 @@ impl Coeffs {
             a1: self.a1[i],
             a2: self.a2[i],
         }
+    }
+
+    /// The change of the law's output when its pose moves by `dq` (m, m, rad) and its velocity
+    /// estimate by `dv` (m/s, m/s, rad/s): `kappa dv - M K1 dq` (section 6.1).
+    #[inline]
+    pub(super) fn law_shift(&self, dq: &Lanes, dv: &Lanes) -> Lanes {
+        let mut t = [0.0; LANES];
+        for (i, t) in t.iter_mut().enumerate() {
+            *t = self.kappa[i] * dv[i] - self.mk1[i] * dq[i];
+        }
+        t
     }
 
     /// The implicit observer's prediction of the next measurement, `x1 + alpha x2 + beta tau`.

@@ -11,6 +11,7 @@ pub mod faults;
 pub mod gains;
 mod kernel;
 pub mod ladrc;
+pub mod latency;
 pub mod observer;
 pub mod pid;
 pub mod shaping;

@@ -8,14 +8,18 @@ use super::controller::Controller;
 use super::faults::FaultPolicy;
 use super::gains::{ControllerOptions, Gains};
 use super::kernel::{lanes, Lanes};
+use super::latency::{MAX_LATENCY, SLOTS};
 use super::observer::ObserverKind;
 use crate::error::{AdrcError, Result};
 use crate::model::Robot;
 
 /// Version of the layout; bumped whenever it changes.
-pub const SNAPSHOT_VERSION: f64 = 4.0;
+pub const SNAPSHOT_VERSION: f64 = 5.0;
 /// Number of values in a snapshot.
-pub const SNAPSHOT_LEN: usize = 1 + 9 + 18 + 3 + 4 + 15 + 6 + 9 + 5 + 12 + 3;
+pub const SNAPSHOT_LEN: usize = 1 + 9 + 18 + 3 + 4 + 15 + 6 + 9 + 5 + 12 + TAIL;
+/// The values appended since version 3: the declared noise (3, version 4); the latency, the
+/// ring of sent forces oldest first and the last prediction (1 + 3 SLOTS + 6, version 5).
+const TAIL: usize = 3 + 1 + 3 * SLOTS + 6;
 
 fn push(out: &mut Vec<f64>, v: &Vector3<f64>) {
     out.extend_from_slice(v.as_slice());
@@ -122,6 +126,12 @@ impl Controller {
         }
         // Version 4: the options added since, at the end (the earlier offsets are unchanged).
         push(&mut out, &self.options.noise);
+        out.push(self.delay.periods as f64);
+        for row in self.delay.rows() {
+            push(&mut out, &row);
+        }
+        push_lanes(&mut out, &self.delay.q);
+        push_lanes(&mut out, &self.delay.v);
         out
     }
 
@@ -164,8 +174,16 @@ impl Controller {
             }
         };
         let rejection = flag("rejection", rd.one())?;
-        let tail = SNAPSHOT_LEN - 3;
+        let tail = SNAPSHOT_LEN - TAIL;
         let noise = Vector3::new(data[tail], data[tail + 1], data[tail + 2]);
+        let periods = data[tail + 3];
+        if !(periods.fract() == 0.0 && (0.0..=MAX_LATENCY as f64).contains(&periods)) {
+            return Err(AdrcError::OutOfRange {
+                name: "latency",
+                expected: format!("a whole number of periods in [0, {MAX_LATENCY}]"),
+                value: periods,
+            });
+        }
         let mut c = Controller::new(
             robot,
             gains,
@@ -174,6 +192,7 @@ impl Controller {
                 observer,
                 rejection,
                 noise,
+                latency: periods as usize,
             },
         )?;
         let policy = FaultPolicy {
@@ -242,6 +261,21 @@ impl Controller {
         c.held = held as u32;
         c.fault_count = faults as u64;
         c.shaper.set_state(shaped, shaped_rate);
+        let mut rd = Reader { data, at: tail + 4 };
+        for _ in 0..SLOTS {
+            let row = rd.v3();
+            c.delay.push(&lanes(&row));
+        }
+        let (q, v) = (rd.v3(), rd.v3());
+        let finite = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite());
+        if !(c.delay.rows().all(|r| finite(&r)) && finite(&q) && finite(&v)) {
+            return Err(AdrcError::OutOfRange {
+                name: "state",
+                expected: "finite sent forces and prediction".into(),
+                value: f64::NAN,
+            });
+        }
+        (c.delay.q, c.delay.v) = (lanes(&q), lanes(&v));
         Ok(c)
     }
 }
@@ -257,7 +291,11 @@ mod tests {
             noise: Vector3::new(1e-5, 2e-5, 1e-4),
             ..Default::default()
         };
-        for opts in [ControllerOptions::default(), boundary] {
+        let delayed = ControllerOptions {
+            latency: 7,
+            ..boundary
+        };
+        for opts in [ControllerOptions::default(), boundary, delayed] {
             round_trip(opts);
         }
     }

@@ -20,6 +20,7 @@ use nalgebra::{DMatrix, Vector3};
 
 use super::butterworth::Biquad;
 use super::gains::Gains;
+use super::latency::zoh;
 use super::observer::ObserverKind;
 use crate::error::{AdrcError, Result};
 use crate::model::Robot;
@@ -42,24 +43,6 @@ struct Axis {
     rejection: bool,
     /// Boundary-layer width (m, m, rad); 0 without a layer.
     delta: f64,
-}
-
-/// Exact zero-order-hold discretization of `M qdd + mu qd = tau` over `dt`:
-/// `q' = q + alpha qd + beta tau`, `qd' = phi qd + gamma tau`.
-fn zoh(m: f64, mu: f64, dt: f64) -> (f64, f64, f64, f64) {
-    let a = mu / m;
-    if a * dt < 1e-9 {
-        // Series to second order (friction negligible over one period).
-        return (1.0 - a * dt, dt, dt * dt / (2.0 * m), dt / m);
-    }
-    let e = (-a * dt).exp();
-    let one_minus = -(-a * dt).exp_m1();
-    (
-        e,
-        one_minus / a,
-        dt / mu - one_minus / (a * mu),
-        one_minus / mu,
-    )
 }
 
 impl Axis {

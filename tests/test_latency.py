@@ -1,0 +1,136 @@
+"""Measurement-latency compensation (docs/model.md, section 6.1).
+
+The controller runs its observer on the delayed measurement with the force it sent that many
+periods earlier and predicts over the delay with the nominal model and the forces sent since.
+Judged on the true pose, on the paper plant (a delay line around it, written here) and on the
+wheeled plant (its sensors' own delay). The analytic property (the compensated loop is the
+undelayed one on the nominal plant) is crates/adrc-core/tests/latency.rs; here its Python face.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import mecanum_adrc as ma
+from mecanum_adrc import profiles
+
+GAINS = ma.Gains.from_bandwidth(20.0, 1.0, cutoff=200.0)
+
+
+class Delayed:
+    """A core PaperPlant whose measurement is the pose of ``d`` periods earlier."""
+
+    def __init__(self, d: int, **kw: object) -> None:
+        self.inner = ma.PaperPlant(**kw)
+        self.d = d
+
+    dt = property(lambda self: self.inner.dt)
+    time = property(lambda self: self.inner.time)
+    pose = property(lambda self: self.inner.pose)
+    velocity = property(lambda self: self.inner.velocity)
+
+    def reset(self, q0, v0):
+        self.inner.reset(q0, v0)
+        self.line = [np.array(self.inner.pose)] * (self.d + 1)
+
+    def advance(self, tau):
+        self.inner.advance(tau)
+        self.line = [np.array(self.inner.pose), *self.line[:-1]]
+        return np.asarray(tau, dtype=float)
+
+    def measure(self):
+        return self.line[-1]
+
+    def lumped_disturbance(self, tau):
+        return self.inner.lumped_disturbance(tau)
+
+
+def rmse(plant, latency: int, **kw) -> float:
+    """RMS of the true x-y tracking error over the diagonal S-curve (0.5 m in 3 s, 1 s after)."""
+    prof = profiles.make("cubic", [0.0, 0.0, 0.0], [0.5, 0.5, 0.0], duration=3.0)
+    ctrl = ma.Controller(gains=GAINS, latency=latency, **kw)
+    r = ma.simulate(ctrl, plant, prof, t_end=4.0)
+    return float(np.sqrt(np.mean(np.sum((r.pose - r.pos_ref)[:, :2] ** 2, axis=1))))
+
+
+def test_option_is_checked_and_kept():
+    c = ma.Controller(latency=5)
+    assert c.latency == 5 and ma.Controller().latency == 0
+    with pytest.raises(ValueError, match="latency"):
+        ma.Controller(latency=65)
+    with pytest.raises(TypeError, match="latency"):
+        ma.Controller(latency=1.5)
+
+
+def test_predicted_pose_is_the_true_pose_on_the_nominal_plant():
+    """No disturbance, no model error, noiseless: the prediction over d = 7 periods is the true
+    current pose, and the compensated loop is the undelayed one (rejection off: the estimate
+    of the discretization's own mismatch is not fed forward)."""
+    d = 7
+    prof = profiles.make("cubic", [0.0, 0.0, 0.0], [0.5, 0.5, 0.1], duration=2.0)
+    ctrl = ma.Controller(gains=GAINS, latency=d, rejection=False)
+    undelayed = ma.simulate(ma.Controller(gains=GAINS, rejection=False), ma.PaperPlant(), prof)
+    plant = Delayed(d)
+    plant.reset(prof.start, [0.0] * 3)
+    ctrl.reset(prof.start, full=True)
+    u = undelayed
+    for k in range(len(u.time)):
+        ctrl.step(plant.measure(), u.pos_ref[k], u.vel_ref[k], u.acc_ref[k])
+        np.testing.assert_allclose(ctrl.predicted_pose, plant.pose, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(plant.pose, undelayed.pose[k], rtol=0, atol=1e-12)
+        plant.advance(ctrl.last_force)
+
+
+@pytest.mark.parametrize("d", [2, 5, 10])
+def test_paper_plant_with_model_error(d):
+    """A 20 % mass error (the model's prediction is wrong, the delay pure): declared, within
+    20 % of the undelayed RMSE; undeclared, more than 10 times it."""
+    kw = {"mass_error": (1.0, 1.0, 0.02)}
+    base = rmse(Delayed(0, **kw), 0)
+    assert rmse(Delayed(d, **kw), d) <= 1.2 * base
+    assert rmse(Delayed(d, **kw), 0) >= 10.0 * base
+
+
+@pytest.mark.parametrize("d", [1, 2, 5])
+def test_wheeled_plant_with_its_sensor_delay(d):
+    """The wheeled plant's tracker delayed by d periods (noise-free sensors). Its contact
+    resistance jumps at start and stop, which the delayed observer sees d periods late: the
+    compensated RMSE grows with d (docs/model.md 6.1), but stays a fifth or less of the
+    uncompensated one, and at one period within 20 % of the undelayed run."""
+
+    def plant(delay):
+        s = ma.Sensors(
+            tracker_noise=0.0, imu_noise=0.0, imu_bias=0.0, encoder_counts=2**30,
+            speed_window=1, delay=delay,
+        )  # fmt: skip
+        return ma.WheeledPlant(sensors=s)
+
+    base = rmse(plant(0), 0)
+    declared, undeclared = rmse(plant(d), d), rmse(plant(d), 0)
+    assert declared <= 0.2 * undeclared
+    if d == 1:
+        assert declared <= 1.2 * base
+    assert undeclared >= 5.0 * base
+
+
+def test_snapshot_reset_and_rebase_keep_the_sent_forces():
+    """The ring of sent forces is state: a restored controller continues bit-identically; a
+    full reset forgets it (as if at rest before), a bumpless one keeps it."""
+    rng = np.random.default_rng(3)
+    a = ma.Controller(gains=GAINS, latency=4, observer="boundary", noise=1e-5)
+    for _ in range(30):
+        a.step(rng.normal(0.0, 1e-4, 3), [0.01, 0.0, 0.0])
+    b = ma.Controller.from_state(a.snapshot())
+    c = ma.Controller.from_state(a.snapshot())
+    c.reset(a.x1_hat)  # bumpless: keeps the forces
+    d = ma.Controller.from_state(a.snapshot())
+    for _ in range(20):
+        y = rng.normal(0.0, 1e-4, 3)
+        np.testing.assert_array_equal(a.step(y, [0.01, 0.0, 0.0]), b.step(y, [0.01, 0.0, 0.0]))
+    np.testing.assert_array_equal(a.predicted_pose, b.predicted_pose)
+    d.reset([0.0] * 3, full=True)
+    fresh = ma.Controller(gains=GAINS, latency=4, observer="boundary", noise=1e-5)
+    y = [1e-4, 0.0, 0.0]
+    np.testing.assert_array_equal(d.step(y, [0.01, 0.0, 0.0]), fresh.step(y, [0.01, 0.0, 0.0]))
+    assert c.latency == 4
