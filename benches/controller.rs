@@ -153,6 +153,18 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    // Torque limit (docs/model.md 6.2): conditioning and scaling on every step.
+    let opts = ControllerOptions {
+        torque_limit: 1.5,
+        ..Default::default()
+    };
+    let mut ctrl = Controller::new(robot, gains, opts).unwrap();
+    group.bench_function("implicit_torque_limit", |b| {
+        b.iter(|| {
+            k = (k + 1) & 4095;
+            black_box(ctrl.step(black_box(&ys[k]), &target, &z, &z))
+        })
+    });
     let mut floor = Scalar::new(&robot, &gains, common::DT);
     let ys_arr: Vec<[f64; 3]> = ys.iter().map(|v| (*v).into()).collect();
     let (t, zz) = ([-0.2, 0.2, 0.0], [0.0; 3]);

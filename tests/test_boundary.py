@@ -26,6 +26,7 @@ from test_agreement import (
     trajectories,
     triple,
 )
+from wrappers import PlantWrapper
 
 import mecanum_adrc as ma
 from mecanum_adrc import _core, profiles
@@ -173,33 +174,21 @@ def test_inside_the_layer_the_error_decays_with_the_linear_eigenvalues(width):
     assert rho < 1.0
 
 
-class NoisyPaperPlant:
+class NoisyPaperPlant(PlantWrapper):
     """The paper plant (a core PaperPlant) with Gaussian pose noise: a PlantProtocol."""
 
     def __init__(self, sigma: np.ndarray, seed: int, **kw: object) -> None:
-        self.inner = ma.PaperPlant(**kw)
+        super().__init__(ma.PaperPlant(**kw))
         self.sigma = np.asarray(sigma, dtype=float)
         self.seed = seed
         self.rng = np.random.default_rng(seed)
 
-    dt = property(lambda self: self.inner.dt)
-    time = property(lambda self: self.inner.time)
-    pose = property(lambda self: self.inner.pose)
-    velocity = property(lambda self: self.inner.velocity)
-
     def reset(self, q0, v0):
         self.rng = np.random.default_rng(self.seed)
-        self.inner.reset(q0, v0)
-
-    def advance(self, tau):
-        self.inner.advance(tau)
-        return np.asarray(tau, dtype=float)
+        super().reset(q0, v0)
 
     def measure(self):
         return self.inner.pose + self.sigma * self.rng.normal(size=3)
-
-    def lumped_disturbance(self, tau):
-        return self.inner.lumped_disturbance(tau)
 
 
 def noisy_run(observer: str, sigma: float, plant: str):
@@ -261,11 +250,13 @@ def test_config_and_cli_select_the_boundary_observer(tmp_path):
     js = tmp_path / "out.json"
     args = ["compare", "--profiles", "cubic", "--duration", "1", "--settle", "0.2",
             "--observer", "boundary", "--declared-noise", "1e-5", "1e-5", "1e-4", "--latency", "2",
+            "--torque-limit", "1.5",
             "--json", str(js), "--quiet"]  # fmt: skip
     subprocess.run([sys.executable, "-m", "mecanum_adrc", *args], check=True)
     got = json.loads(js.read_text())["config"]["controller"]
     assert got["observer"] == "boundary" and got["noise"] == [1e-5, 1e-5, 1e-4]
     assert got["latency"] == 2  # docs/model.md 6.1, tests/test_latency.py
+    assert got["torque_limit"] == 1.5  # docs/model.md 6.2, tests/test_windup.py
     assert config.from_dict({"controller": {"latency": 3}}).make_controller().latency == 3
     with pytest.raises(ValueError, match="latency"):
         config.from_dict({"controller": {"latency": 100}})

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from wrappers import PlantWrapper
 
 import mecanum_adrc as ma
 from mecanum_adrc import profiles
@@ -18,32 +19,24 @@ from mecanum_adrc import profiles
 GAINS = ma.Gains.from_bandwidth(20.0, 1.0, cutoff=200.0)
 
 
-class Delayed:
+class Delayed(PlantWrapper):
     """A core PaperPlant whose measurement is the pose of ``d`` periods earlier."""
 
     def __init__(self, d: int, **kw: object) -> None:
-        self.inner = ma.PaperPlant(**kw)
+        super().__init__(ma.PaperPlant(**kw))
         self.d = d
 
-    dt = property(lambda self: self.inner.dt)
-    time = property(lambda self: self.inner.time)
-    pose = property(lambda self: self.inner.pose)
-    velocity = property(lambda self: self.inner.velocity)
-
     def reset(self, q0, v0):
-        self.inner.reset(q0, v0)
+        super().reset(q0, v0)
         self.line = [np.array(self.inner.pose)] * (self.d + 1)
 
     def advance(self, tau):
-        self.inner.advance(tau)
+        applied = super().advance(tau)
         self.line = [np.array(self.inner.pose), *self.line[:-1]]
-        return np.asarray(tau, dtype=float)
+        return applied
 
     def measure(self):
         return self.line[-1]
-
-    def lumped_disturbance(self, tau):
-        return self.inner.lumped_disturbance(tau)
 
 
 def rmse(plant, latency: int, **kw) -> float:

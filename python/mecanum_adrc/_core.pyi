@@ -353,6 +353,16 @@ class Controller:
         a step is the pose that many periods earlier. The observer runs on it with the force
         sent then, and the law on the pose predicted for now with the nominal model and the
         forces sent since (docs/model.md, section 6.1).
+    torque_limit : float, optional
+        Per-wheel torque limit known to the controller (N m; None or inf: none). The force is
+        scaled as a whole so that no wheel torque exceeds it (the direction of the generalized
+        force kept), the observer takes the scaled force as applied, and the law's position
+        term follows a braking curve so that a large saturated step does not overshoot
+        (docs/model.md, section 6.2).
+    braking : float or sequence of 3, optional
+        The deceleration the robot can brake at per axis (m/s^2, m/s^2, rad/s^2), when lower
+        than the torque limit allows (wheel traction: a wheel torque beyond it slips); the
+        braking curve uses half of the lower of the two. Default: the torque limit's.
     strict : bool
         Raise on an invalid or gated measurement instead of holding (default False).
     dt_min, dt_max : float
@@ -384,6 +394,8 @@ class Controller:
         shaping_jerk: _PerAxis | None = None,
         noise: _PerAxis | None = None,
         latency: int | None = 0,
+        torque_limit: float | None = None,
+        braking: _PerAxis | None = None,
     ) -> Controller: ...
     def set_shaping(self, rate: _PerAxis | None = None, jerk: _PerAxis | None = None) -> None:
         """Actuator-signal shaping (the paper's future work 3): rate (N/s; N m/s on theta) and
@@ -505,6 +517,13 @@ class Controller:
     @property
     def noise(self) -> _F:
         """Declared measurement-noise standard deviation (m, m, rad); zero unless declared."""
+    @property
+    def torque_limit(self) -> float:
+        """Per-wheel torque limit known to the controller (N m); inf: none."""
+    @property
+    def braking_deceleration(self) -> _F:
+        """Braking deceleration per axis that the torque limit allows the law's conditioning
+        (m/s^2, m/s^2, rad/s^2; docs/model.md, section 6.2)."""
     @property
     def latency(self) -> int:
         """Declared measurement latency (control periods; 0: none)."""

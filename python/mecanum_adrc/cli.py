@@ -95,6 +95,12 @@ def _parser() -> argparse.ArgumentParser:
         metavar="PERIODS",
         help="declared measurement latency the controller compensates (control periods)",
     )
+    c.add_argument(
+        "--torque-limit",
+        type=float,
+        metavar="NM",
+        help="per-wheel torque limit known to the controller (N m): anti-windup",
+    )
     c.add_argument("--no-rejection", action="store_true", help="turn disturbance rejection off")
     c.add_argument(
         "--no-anti-windup",
@@ -208,6 +214,8 @@ def _apply_overrides(cfg: Config, args: argparse.Namespace) -> Config:
         ctrl_kw["noise"] = tuple(args.declared_noise)
     if args.latency is not None:
         ctrl_kw["latency"] = args.latency
+    if args.torque_limit is not None:
+        ctrl_kw["torque_limit"] = args.torque_limit
     if args.no_rejection:
         ctrl_kw["rejection"] = False
     new = dataclasses.replace(

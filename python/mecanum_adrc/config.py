@@ -15,7 +15,8 @@ Schema (units in brackets)::
                   rejection = true | false,
                   noise [m, m, rad] (declared pose-noise sigma, a number or a list of 3; sets
                   the boundary observer's layer width 3 sigma; only with "boundary"),
-                  latency [periods] (declared measurement latency, 0-64, compensated)
+                  latency [periods] (declared measurement latency, 0-64, compensated),
+                  torque_limit [N m] (per-wheel limit known to the controller: anti-windup)
     [experiment]  start, goal [m, m, rad], duration [s], settle [s],
                   plant = "wheeled" | "paper" | "mujoco" (needs mecanum-adrc[mujoco]),
                   sensors = "odometry_imu" | "tracker" | "odometry" | "ideal" (wheeled plant),
@@ -71,13 +72,15 @@ class ControllerConfig:
     """Controller options: period ``dt`` (s), observer discretization, rejection switch, and
     the declared pose-noise standard deviation ``noise`` (m, m, rad; a number or 3) of the
     boundary observer (None: not declared), and the declared measurement ``latency`` (whole
-    control periods; None: none)."""
+    control periods; None: none), and the per-wheel ``torque_limit`` known to the controller
+    (N m; None: none)."""
 
     dt: float = 1e-3
     observer: str = "implicit"
     rejection: bool = True
     noise: float | tuple[float, ...] | None = None
     latency: int | None = None
+    torque_limit: float | None = None
 
 
 @dataclass(frozen=True)
@@ -148,7 +151,7 @@ class Config:
         c = self.controller
         return _core.Controller(
             self.robot, self.gains, c.dt, observer=c.observer, rejection=c.rejection,
-            noise=c.noise, latency=c.latency,
+            noise=c.noise, latency=c.latency, torque_limit=c.torque_limit,
         )  # fmt: skip
 
     def to_dict(self) -> dict[str, Any]:
@@ -299,7 +302,9 @@ def from_dict(data: Mapping[str, Any]) -> Config:
         )
     robot = _core.Robot(**_section(data, "robot", _ROBOT_KEYS))
     gains = _core.Gains(**_section(data, "gains", _GAIN_KEYS))
-    ctrl_sec = _section(data, "controller", ("dt", "observer", "rejection", "noise", "latency"))
+    ctrl_sec = _section(
+        data, "controller", ("dt", "observer", "rejection", "noise", "latency", "torque_limit")
+    )
     if isinstance(ctrl_sec.get("noise"), list):
         ctrl_sec["noise"] = tuple(ctrl_sec["noise"])
     controller = dataclasses.replace(ControllerConfig(), **ctrl_sec)

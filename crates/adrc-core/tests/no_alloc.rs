@@ -62,6 +62,7 @@ fn controller_and_plant_steps_do_not_allocate() {
                     observer,
                     noise,
                     latency,
+                    torque_limit: if latency > 0 { 1.5 } else { f64::INFINITY },
                     ..Default::default()
                 };
                 let mut c = Controller::new(robot, Gains::paper(), opts).unwrap();

@@ -42,7 +42,7 @@ pub mod n {
     #[rustfmt::skip]
     names!(
         acc, acc_ref, amplitude, anti_windup, back_emf_constant, bandwidth, battery_voltage,
-        body_twist, breakaway, c1, c2, c3, compensation_fraction, contact, contact_friction,
+        body_twist, braking, breakaway, c1, c2, c3, compensation_fraction, contact, contact_friction,
         controller_bandwidth, coulomb_friction, cutoff, d1, d2, disturbance, dt, dt_max, dt_min,
         efficiency, filter_ratio, first, friction, friction_compensation, friction_error,
         friction_smoothing, full, gains, gear_ratio, goal, gravity, held_scale, imu_bias,
@@ -52,7 +52,7 @@ pub mod n {
         rejection, resistance, ripple, robot, roller_damping, roller_resistance, rollers, rolling,
         rolling_resistance, rotor_inertia, seed, sensors, shaping_jerk, shaping_rate,
         slip_velocity, source, stall_current, stall_torque, start, stribeck_velocity, strict,
-        substeps, t, tau, theta, threads, time, torque_constant, tracker_noise, trials, u, v, v0,
+        substeps, t, tau, theta, threads, torque_limit, time, torque_constant, tracker_noise, trials, u, v, v0,
         value, values, vel, vel_ref, viscous_fraction, viscous_friction, voltage, voltages,
         wheel_inertia, wheel_radius, wheel_rate, wheel_rates, wheel_torques, wn, y, y0,
         yaw_inertia, zeta,

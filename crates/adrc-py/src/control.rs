@@ -109,10 +109,10 @@ impl PyController {
     #[new]
     #[pyo3(signature = (robot=None, gains=None, dt=None, *, observer=None, rejection=None,
         strict=None, dt_min=None, dt_max=None, innovation_gate=None, shaping_rate=None,
-        shaping_jerk=None, noise=None, latency=None),
+        shaping_jerk=None, noise=None, latency=None, torque_limit=None, braking=None),
         text_signature = "(robot=None, gains=None, dt=0.001, *, observer='implicit', \
         rejection=True, strict=False, dt_min=None, dt_max=None, innovation_gate=None, \
-        shaping_rate=None, shaping_jerk=None, noise=None, latency=0)")]
+        shaping_rate=None, shaping_jerk=None, noise=None, latency=0, torque_limit=None, braking=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         robot: Option<Obj<PyRobot, n::robot>>,
@@ -128,6 +128,8 @@ impl PyController {
         shaping_jerk: Option<PerAxisLimit<n::shaping_jerk>>,
         noise: Option<PerAxis<n::noise>>,
         latency: Option<Count<n::latency>>,
+        torque_limit: Option<Limit<n::torque_limit>>,
+        braking: Option<PerAxis<n::braking>>,
     ) -> PyResult<Self> {
         let robot = robot.map_or_else(Robot::paper, |r| r.0);
         let gains = gains.map_or_else(Gains::paper, |g| g.0);
@@ -138,6 +140,8 @@ impl PyController {
             noise: noise.map_or([0.0; 3], |x| x.0).into(),
             // A count beyond usize is beyond the core's limit too: it refuses it by name.
             latency: latency.map_or(0, |x| usize::try_from(x.0).unwrap_or(usize::MAX)),
+            torque_limit: torque_limit.map_or(f64::INFINITY, |x| x.0),
+            braking: braking.map(|b| b.0.into()),
         };
         let mut inner = core(Controller::new(robot, gains, options))?;
         let policy = policy_from(*inner.policy(), strict, dt_min, dt_max, innovation_gate);
@@ -375,6 +379,16 @@ impl PyController {
     #[getter]
     fn noise<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.options().noise.as_slice())
+    }
+    /// Per-wheel torque limit known to the controller (N m); inf: none.
+    #[getter]
+    fn torque_limit(&self) -> f64 {
+        self.inner.torque_limit()
+    }
+    /// Braking deceleration of the torque limit's conditioning (m/s^2, m/s^2, rad/s^2).
+    #[getter]
+    fn braking_deceleration<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.inner.braking_deceleration().as_slice())
     }
     /// Declared measurement latency (control periods; 0: none).
     #[getter]

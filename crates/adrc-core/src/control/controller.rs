@@ -9,6 +9,7 @@ use super::kernel::{self, axes, lanes, Coeffs, Inputs, State};
 use super::latency::{self, Delay};
 use super::shaping::Shaper;
 use super::stability;
+use super::windup::{self, Windup};
 use crate::error::{finite, period, within, AdrcError, Result, MAX_SIGNAL};
 use crate::model::Robot;
 
@@ -25,6 +26,8 @@ pub struct Controller {
     pub(super) width: Vector3<f64>,
     /// Latency compensation: the ring of sent forces and the predictor.
     pub(super) delay: Delay,
+    /// Torque limit: braking-curve conditioning and direction-keeping scaling.
+    pub(super) windup: Windup,
     /// Observer, filter and output state (see `kernel`).
     pub(super) state: State,
     /// Run the AVX copy of the kernel.
@@ -49,6 +52,12 @@ impl Controller {
         let policy = FaultPolicy::for_period(dt);
         let width = options.boundary_width()?;
         let delay = Delay::new(&robot, dt, latency::latency(options.latency)?);
+        let limit = windup::torque_limit(options.torque_limit)?;
+        let declared = options
+            .braking
+            .map(|b| windup::braking(b.into()))
+            .transpose()?;
+        let windup = Windup::new(&robot, &gains.k1, &gains.k2, limit, declared);
         stability::check(
             &robot,
             &gains,
@@ -67,6 +76,7 @@ impl Controller {
             coeffs,
             width,
             delay,
+            windup,
             state: State::default(),
             simd: kernel::simd_available(),
             shaper: Shaper::off(),
@@ -153,6 +163,8 @@ impl Controller {
         }
         self.gains = gains;
         self.coeffs = coeffs;
+        let w = &self.windup;
+        self.windup = Windup::new(&self.robot, &gains.k1, &gains.k2, w.limit, w.declared);
         self.state.yf = lanes(&z);
         self.sync_prediction();
         Ok(())
@@ -298,6 +310,9 @@ impl Controller {
         if self.delay.is_on() {
             self.compensate(y);
         }
+        if self.windup.is_on() {
+            self.limit_torque(y, p);
+        }
         let t = &self.state.tau;
         // x * 0 is 0 for every finite x and NaN for inf and NaN: one compare for three lanes.
         if t[0] * 0.0 + t[1] * 0.0 + t[2] * 0.0 != 0.0 {
@@ -330,6 +345,23 @@ impl Controller {
         for (t, s) in self.state.tau.iter_mut().zip(shift) {
             *t += s;
         }
+    }
+
+    /// Torque limit (section 6.2): braking-curve conditioning on the position error of the pose
+    /// the law used, scaling to the limit at its heading; the observer takes the result as
+    /// applied.
+    fn limit_torque(&mut self, y: &Vector3<f64>, p: &Vector3<f64>) {
+        let q = if self.delay.is_on() {
+            self.delay.q
+        } else {
+            lanes(y)
+        };
+        let mut e = [0.0; kernel::LANES];
+        for i in 0..3 {
+            e[i] = q[i] - p[i];
+        }
+        self.windup.apply(&mut self.state.tau, &e, q[2]);
+        self.sync_prediction();
     }
 
     /// The kernel produced a non-finite force: hold the last finite one and flag it.
@@ -487,6 +519,15 @@ impl Controller {
     /// The options in use.
     pub fn options(&self) -> &ControllerOptions {
         &self.options
+    }
+    /// Per-wheel torque limit known to the controller (N m; infinite: none).
+    pub fn torque_limit(&self) -> f64 {
+        self.windup.limit
+    }
+    /// The braking deceleration per axis that the torque limit allows the conditioning
+    /// (m/s², m/s², rad/s²; section 6.2).
+    pub fn braking_deceleration(&self) -> Vector3<f64> {
+        self.windup.braking()
     }
     /// Declared measurement latency (periods; 0: none).
     pub fn latency(&self) -> usize {

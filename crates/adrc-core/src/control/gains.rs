@@ -119,6 +119,13 @@ pub struct ControllerOptions {
     /// [`super::latency::MAX_LATENCY`]): the measurement of step k is the pose of step k - d;
     /// the controller predicts over it (`docs/model.md`, section 6.1). 0 (default): none.
     pub latency: usize,
+    /// Per-wheel torque limit known to the controller (N m; infinite, the default: none): the
+    /// law is conditioned on a braking curve and the force scaled as a whole to respect it
+    /// (`docs/model.md`, section 6.2).
+    pub torque_limit: f64,
+    /// The deceleration the robot can brake at per axis (m/s², m/s², rad/s²; traction, ...),
+    /// when lower than the torque limit's; `None` (default): the torque limit's.
+    pub braking: Option<Vector3<f64>>,
 }
 
 impl ControllerOptions {
@@ -156,6 +163,8 @@ impl Default for ControllerOptions {
             rejection: true,
             noise: Vector3::zeros(),
             latency: 0,
+            torque_limit: f64::INFINITY,
+            braking: None,
         }
     }
 }

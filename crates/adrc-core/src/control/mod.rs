@@ -17,6 +17,7 @@ pub mod pid;
 pub mod shaping;
 pub mod snapshot;
 pub mod stability;
+pub mod windup;
 
 use nalgebra::Vector3;
 

@@ -14,12 +14,14 @@ use crate::error::{AdrcError, Result};
 use crate::model::Robot;
 
 /// Version of the layout; bumped whenever it changes.
-pub const SNAPSHOT_VERSION: f64 = 5.0;
+pub const SNAPSHOT_VERSION: f64 = 6.0;
 /// Number of values in a snapshot.
 pub const SNAPSHOT_LEN: usize = 1 + 9 + 18 + 3 + 4 + 15 + 6 + 9 + 5 + 12 + TAIL;
 /// The values appended since version 3: the declared noise (3, version 4); the latency, the
-/// ring of sent forces oldest first and the last prediction (1 + 3 SLOTS + 6, version 5).
-const TAIL: usize = 3 + 1 + 3 * SLOTS + 6;
+/// ring of sent forces oldest first and the last prediction (1 + 3 SLOTS + 6, version 5); the
+/// torque limit and the declared braking deceleration (1 + 3, version 6; infinite and NaN when
+/// off).
+const TAIL: usize = 3 + 1 + 3 * SLOTS + 6 + 4;
 
 fn push(out: &mut Vec<f64>, v: &Vector3<f64>) {
     out.extend_from_slice(v.as_slice());
@@ -132,6 +134,11 @@ impl Controller {
         }
         push_lanes(&mut out, &self.delay.q);
         push_lanes(&mut out, &self.delay.v);
+        out.push(self.windup.limit);
+        push(
+            &mut out,
+            &self.windup.declared.unwrap_or(Vector3::repeat(f64::NAN)),
+        );
         out
     }
 
@@ -193,6 +200,19 @@ impl Controller {
                 rejection,
                 noise,
                 latency: periods as usize,
+                torque_limit: data[SNAPSHOT_LEN - 4],
+                braking: {
+                    let b = Vector3::new(
+                        data[SNAPSHOT_LEN - 3],
+                        data[SNAPSHOT_LEN - 2],
+                        data[SNAPSHOT_LEN - 1],
+                    );
+                    if b.iter().all(|x| x.is_nan()) {
+                        None
+                    } else {
+                        Some(b)
+                    }
+                },
             },
         )?;
         let policy = FaultPolicy {
@@ -293,6 +313,8 @@ mod tests {
         };
         let delayed = ControllerOptions {
             latency: 7,
+            torque_limit: 1.5,
+            braking: Some(Vector3::new(2.0, 2.0, 20.0)),
             ..boundary
         };
         for opts in [ControllerOptions::default(), boundary, delayed] {
