@@ -40,11 +40,6 @@ impl ObserverKind {
             Self::Boundary => "boundary",
         }
     }
-
-    /// Whether the form is solved implicitly (backward Euler): implicit and boundary.
-    pub fn is_implicit(self) -> bool {
-        !matches!(self, Self::Explicit)
-    }
 }
 
 impl FromStr for ObserverKind {
