@@ -651,6 +651,24 @@ class Disturbance:
 # --------------------------------------------------------------------------------------------
 
 
+def zero_order_hold(m: float, mu: float, dt: float) -> tuple[float, float, float, float]:
+    """Exact zero-order hold of ``m qdd + mu qd = f`` over dt (section 6.1):
+    ``(phi, alpha, beta, gamma)`` with ``q' = q + alpha v + beta f``, ``v' = phi v + gamma f``.
+
+    With ``x = (mu / m) dt``: ``phi = exp(-x)``, ``alpha = dt s1``, ``beta = dt^2 s2 / m``,
+    ``gamma = dt s1 / m``, ``s1 = (1 - exp(-x)) / x``, ``s2 = (x - 1 + exp(-x)) / x^2``; for
+    ``x < 0.01`` the Taylor series of s1 and s2 to the ``x^5`` term.
+    """
+    x = mu / m * dt
+    if x < 1e-2:
+        s1 = sum((-x) ** n / math.factorial(n + 1) for n in range(6))
+        s2 = sum((-x) ** n / math.factorial(n + 2) for n in range(6))
+    else:
+        s1 = -math.expm1(-x) / x
+        s2 = (x + math.expm1(-x)) / (x * x)
+    return math.exp(-x), dt * s1, dt * dt * s2 / m, dt * s1 / m
+
+
 class ReferenceController:
     """ADRC controller of sections 4.1 and 6: ESO (eq. 13), Butterworth (eq. 15), law (eq. 17).
 
@@ -675,6 +693,12 @@ class ReferenceController:
     noise : array_like, shape (3,), optional
         Declared measurement-noise standard deviation (m, m, rad) of the boundary form: layer
         width ``delta = BOUNDARY_SIGMAS * noise`` (section 4.2). Zero if omitted.
+    latency : int
+        Declared measurement latency d (periods, section 6.1); 0: none.
+    torque_limit : float
+        Per-wheel torque limit (N m, section 6.2); inf: none.
+    braking : array_like, shape (3,), optional
+        Declared available deceleration per axis (m/s^2, m/s^2, rad/s^2, section 6.2).
 
     Attributes
     ----------
@@ -701,6 +725,9 @@ class ReferenceController:
         observer: str = "implicit",
         rejection: bool = True,
         noise: Any = None,
+        latency: int = 0,
+        torque_limit: float = math.inf,
+        braking: Any = None,
     ) -> None:
         if observer not in _OBSERVERS:
             raise ValueError(f"observer must be one of {_OBSERVERS}, got {observer!r}")
@@ -739,6 +766,19 @@ class ReferenceController:
             self._m[i] * (self._c3[i] + (self._c2[i] + self._a[i] * self._c1[i]) * self._delta[i])
             for i in range(3)
         ]
+        # Section 6.1: latency d, exact zero-order hold of the nominal model per axis.
+        self.latency = int(latency)
+        self._zoh = [zero_order_hold(self._m[i], self._mu[i], self.dt) for i in range(3)]
+        # Section 6.2: torque limit, braking deceleration a_b = half the lower of the limit's
+        # guaranteed per-axis deceleration and the declared one.
+        self.torque_limit = float(torque_limit)
+        self._r = float(p["wheel_radius"])
+        self._d = float(p["d1"]) + float(p["d2"])
+        force = 4.0 * self.torque_limit / self._r / (2.0 * math.sqrt(2.0) + 1.0)
+        per_axis = [force, force, force * self._d]
+        declared = [math.inf] * 3 if braking is None else _list3(braking, "braking")
+        self._conditioned = math.isfinite(self.torque_limit) or braking is not None
+        self.braking = [0.5 * min(per_axis[i] / self._m[i], declared[i]) for i in range(3)]
         self.reset(np.zeros(3))
 
     def reset(self, y0: Any, v0: Any = None) -> None:
@@ -760,6 +800,9 @@ class ReferenceController:
         self._s_prev = [0.0, 0.0, 0.0]
         self._tau_prev = [0.0, 0.0, 0.0]
         self._gamma_hat = [0.0, 0.0, 0.0]
+        # Section 6.1: the forces sent so far, newest last (at rest under no force before).
+        self._sent = [[0.0, 0.0, 0.0] for _ in range(self.latency + 1)]
+        self.predicted_pose = np.array(self._x1)
 
     x1_hat = _array_property("_x1", "Position estimate (m, m, rad).")
     x2_hat = _array_property("_x2", "Velocity estimate (m/s, m/s, rad/s).")
@@ -806,6 +849,28 @@ class ReferenceController:
         self._x2[i] = (x2_old + dt * (b * tau_prev + c2 * e_k + c3 * s_k)) / g
         self._x1[i] = y - e_k
         return e_k, s_k
+
+    def _predict(
+        self, x1: Sequence[float], vbar: Sequence[float], extra: Sequence[float]
+    ) -> tuple[list[float], list[float]]:
+        """Section 6.1: the estimate at t_{k-d} carried to t_k with the forces sent since."""
+        d = self.latency
+        q = list(x1)
+        mean = list(vbar)
+        v = [0.0, 0.0, 0.0]
+        for i in range(3):
+            phi, alpha, beta, gamma = self._zoh[i]
+            f = self._sent[-(d + 1)][i] + extra[i]
+            v[i] = phi * (self.dt * vbar[i] - beta * f) / alpha + gamma * f
+        for j in range(d, 0, -1):
+            for i in range(3):
+                phi, alpha, beta, gamma = self._zoh[i]
+                f = self._sent[-j][i] + extra[i]
+                step = alpha * v[i] + beta * f
+                q[i] += step
+                mean[i] = step / self.dt
+                v[i] = phi * v[i] + gamma * f
+        return q, mean
 
     def _advance_boundary(self, i: int, y: float) -> tuple[float, float]:
         """Backward-Euler observer update of axis i with sat(e / delta) (section 4.2)."""
@@ -864,7 +929,11 @@ class ReferenceController:
         xd_d: Sequence[float],
         xdd_d: Sequence[float],
     ) -> list[float]:
-        # 1. Observer from t_{k-1} to t_k.
+        # 1. Observer from t_{k-1} to t_k (with a latency d: from t_{k-d-1} to t_{k-d}, with the
+        # force sent d periods before the last one).
+        d = self.latency
+        if d > 0:
+            self._tau_prev = list(self._sent[-(d + 1)])
         advance = {
             "explicit": self._advance_explicit,
             "implicit": self._advance_implicit,
@@ -879,18 +948,39 @@ class ReferenceController:
         yf = self.filter._step_list(s)
         gamma_hat = [self._dist_gain[i] * yf[i] for i in range(3)]
 
-        # 3. Control law (eq. 17) on the velocity estimate (section 4.2: x2 + C1 delta yf).
+        # 3. Control law (eq. 17) on the velocity estimate (section 4.2: x2 + C1 delta yf), or
+        # with a latency on the pose and mean velocity predicted for now (section 6.1).
+        v_hat = [self._x2[i] + self._vel_gain[i] * yf[i] for i in range(3)]
+        q = list(y)
+        self.predicted_pose = np.array(self._x1)  # without latency: the position estimate
+        if d > 0:
+            extra = gamma_hat if self.rejection else [0.0, 0.0, 0.0]
+            q, v_hat = self._predict(self._x1, v_hat, extra)
+            self.predicted_pose = np.array(q)
         tau = [0.0, 0.0, 0.0]
         for i in range(3):
-            v_hat = self._x2[i] + self._vel_gain[i] * yf[i]
-            e1 = y[i] - x_d[i]
-            e2 = v_hat - xd_d[i]
-            tau_i = self._mu[i] * v_hat + self._m[i] * (
+            e1 = q[i] - x_d[i]
+            e2 = v_hat[i] - xd_d[i]
+            tau_i = self._mu[i] * v_hat[i] + self._m[i] * (
                 xdd_d[i] - self._k1[i] * e1 - self._k2[i] * e2
             )
             if self.rejection:
                 tau_i = tau_i - gamma_hat[i]
+            # Section 6.2: the velocity command (K1 / K2) e1 capped by sqrt(2 a_b |e1|).
+            if self._conditioned and self._k2[i] > 0.0:
+                cmd = min(
+                    self._k1[i] / self._k2[i] * abs(e1), math.sqrt(2.0 * self.braking[i] * abs(e1))
+                )
+                tau_i = tau_i + self._m[i] * (
+                    self._k1[i] * e1 - self._k2[i] * math.copysign(cmd, e1)
+                )
             tau[i] = tau_i
+        if math.isfinite(self.torque_limit):
+            # Scaled as a whole so that no wheel torque at the heading the law used exceeds it.
+            peak = float(np.max(np.abs(wheel_torques(tau, q[2], self._r, self._d))))
+            if peak > self.torque_limit:
+                tau = [t * self.torque_limit / peak for t in tau]
+        self._sent = [*self._sent[1:], list(tau)]
 
         self._e_prev = e
         self._s_prev = s

@@ -18,6 +18,7 @@ from test_agreement import (
     FEW,
     MANY,
     assert_agree,
+    comparison_horizon,
     evaluate,
     gain_sets,
     rust_gains,
@@ -85,8 +86,9 @@ def boundary_cases(draw: st.DrawFn) -> dict:
 def test_boundary_steps_agree_with_the_reference(case: dict) -> None:
     """Per step, Rust and the reference give the same tau, estimates and filter input for the
     same measurement stream (tolerance of tests/test_agreement.py; the filter input weighted by
-    the band, as the implicit form's by h). The layer's map is continuous at the band's edge
-    (e = delta there on both sides), so no horizon is needed."""
+    the band, as the implicit form's by h). Inside the band a difference d of w moves x2 by
+    dt C3 d / band <= d g / dt, at most the implicit form's amplification on re-entry, so the
+    implicit form's sensitivity horizon (test_agreement.comparison_horizon) bounds it too."""
     dt, n = case["dt"], case["n_steps"]
     pos, vel, acc, y = streams(case)
     rust = ma.Controller(
@@ -107,11 +109,13 @@ def test_boundary_steps_agree_with_the_reference(case: dict) -> None:
         for key in (*STATE[1:], "observer_input"):
             got[key].append(np.array(getattr(rust, key)))
             want[key].append(getattr(expected, key))
+    want_s = np.array(want["observer_input"])
+    horizon = comparison_horizon(want_s, case["gains"]["c1"], dt, "implicit")
     for key in STATE:
-        assert_agree(key, np.array(got[key]), np.array(want[key]))
+        assert_agree(key, np.array(got[key]), np.array(want[key]), horizon=horizon)
     delta = ref.BOUNDARY_SIGMAS * np.array(case["declared"])
     assert_agree(
-        "observer_input", np.array(got["observer_input"]), np.array(want["observer_input"]),
+        "observer_input", np.array(got["observer_input"]), want_s, horizon=horizon,
         weight=band(case["robot"], case["gains"], dt, delta), scale=float(np.max(np.abs(y))),
     )  # fmt: skip
 

@@ -9,8 +9,25 @@ undelayed one on the nominal plant) is crates/adrc-core/tests/latency.rs; here i
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
+import reference as ref
+from hypothesis import given
+from hypothesis import strategies as st
+from strategies import finite, robots
+from test_agreement import (
+    MANY,
+    assert_agree,
+    comparison_horizon,
+    gain_sets,
+    rust_gains,
+    rust_robot,
+    streams,
+    trajectories,
+    triple,
+)
 from wrappers import PlantWrapper
 
 import mecanum_adrc as ma
@@ -127,3 +144,67 @@ def test_snapshot_reset_and_rebase_keep_the_sent_forces():
     y = [1e-4, 0.0, 0.0]
     np.testing.assert_array_equal(d.step(y, [0.01, 0.0, 0.0]), fresh.step(y, [0.01, 0.0, 0.0]))
     assert c.latency == 4
+
+
+@st.composite
+def delayed_cases(draw: st.DrawFn) -> dict:
+    """A random robot, gains and period, either implicit form, a latency 0-10, a torque limit
+    (or none) and a declared braking deceleration (or none), a measurement stream."""
+    dt = draw(finite(2e-4, 5e-3))
+    observer = draw(st.sampled_from(["implicit", "boundary"]))
+    return {
+        "robot": draw(robots),
+        "gains": draw(gain_sets(dt, "implicit")),
+        "dt": dt,
+        "observer": observer,
+        "declared": draw(triple(1e-6, 1e-3)) if observer == "boundary" else None,
+        "rejection": draw(st.booleans()),
+        "latency": draw(st.integers(0, 10)),
+        "torque_limit": draw(st.sampled_from([math.inf, 0.5, 5.0])),
+        "braking": draw(st.none() | triple(0.1, 20.0)),
+        "n_steps": draw(st.integers(50, 300)),
+        "reference": draw(trajectories()),
+        "measurement": draw(trajectories()),
+        # The implicit form with noise far above its band C3 dt^2 re-enters the sliding band
+        # on most steps; together with a heavily saturated force its rounding differences grew
+        # past the horizon heuristic of test_agreement.py (1.3e-9 relative, 1e-4 m noise), so
+        # its noise stays near the band; the boundary form (its purpose) takes the larger one.
+        "noise": draw(st.sampled_from([0.0, 1e-6] + ([1e-4] if observer == "boundary" else []))),
+        "seed": draw(st.integers(0, 2**32 - 1)),
+    }
+
+
+@MANY
+@given(delayed_cases())
+def test_latency_and_torque_limit_agree_with_the_reference(case: dict) -> None:
+    """Per step, Rust and the NumPy reference (tests/reference.py, from docs/model.md 6.1 and
+    6.2) give the same force, estimates and predicted pose (tolerance of test_agreement.py;
+    the implicit form compared up to its sensitivity horizon, as there; with a torque limit the
+    scaling couples the axes, so up to the shortest horizon of the three)."""
+    dt, n = case["dt"], case["n_steps"]
+    pos, vel, acc, y = streams(case)
+    options = {
+        "observer": case["observer"], "rejection": case["rejection"],
+        "noise": case["declared"], "latency": case["latency"],
+        "torque_limit": case["torque_limit"], "braking": case["braking"],
+    }  # fmt: skip
+    rust = ma.Controller(rust_robot(case["robot"]), rust_gains(case["gains"]), dt, **options)
+    expected = ref.ReferenceController(case["robot"], case["gains"], dt, **options)
+    rust.reset(y[0], None, full=True)
+    expected.reset(y[0], None)
+    keys = ("tau", "x1_hat", "x2_hat", "disturbance", "predicted_pose")
+    got: dict[str, list] = {k: [] for k in (*keys, "s")}
+    want: dict[str, list] = {k: [] for k in (*keys, "s")}
+    for k in range(n):
+        got["tau"].append(np.array(rust.step(y[k], pos[k], vel[k], acc[k])))
+        want["tau"].append(expected.step(y[k], pos[k], vel[k], acc[k]))
+        for key in keys[1:]:
+            got[key].append(np.array(getattr(rust, key)))
+            want[key].append(np.array(getattr(expected, key)))
+        got["s"].append(np.array(rust.observer_input))
+        want["s"].append(np.array(expected.observer_input))
+    horizon = comparison_horizon(np.array(want["s"]), case["gains"]["c1"], dt, case["observer"])
+    if math.isfinite(case["torque_limit"]):
+        horizon[:] = horizon.min()  # the scaling couples the axes: one horizon for all
+    for key in keys:
+        assert_agree(key, np.array(got[key]), np.array(want[key]), horizon=horizon)

@@ -53,20 +53,38 @@ pub(super) struct Delay {
     pub v: Lanes,
 }
 
-/// Exact zero-order hold of `M qdd + mu qd = f` over `dt`: `(phi, alpha, beta, gamma)`.
+/// Exact zero-order hold of `M qdd + mu qd = f` over `dt`: `(phi, alpha, beta, gamma)` with
+/// `x = a dt`, `phi = exp(-x)`, `alpha = dt s1`, `beta = dt² s2 / M`, `gamma = dt s1 / M`,
+/// `s1 = (1 - exp(-x)) / x`, `s2 = (x - 1 + exp(-x)) / x²`: with `expm1` for `x >= 0.01`, by
+/// their Taylor series to the `x^5` term below (truncation below 1e-16 relative; the closed
+/// forms lose digits to cancellation for small x, and are 0 / 0 at x = 0).
 pub(super) fn zoh(m: f64, mu: f64, dt: f64) -> (f64, f64, f64, f64) {
-    let a = mu / m;
-    if a * dt < 1e-9 {
-        // Series to second order (friction negligible over one period).
-        return (1.0 - a * dt, dt, dt * dt / (2.0 * m), dt / m);
-    }
-    let one_minus = -(-a * dt).exp_m1();
-    (
-        (-a * dt).exp(),
-        one_minus / a,
-        dt / mu - one_minus / (a * mu),
-        one_minus / mu,
-    )
+    let x = mu / m * dt;
+    let (s1, s2) = if x < 1e-2 {
+        let series = |c: [f64; 6]| c.iter().rev().fold(0.0, |acc, &ci| acc * x + ci);
+        (
+            series([
+                1.0,
+                -1.0 / 2.0,
+                1.0 / 6.0,
+                -1.0 / 24.0,
+                1.0 / 120.0,
+                -1.0 / 720.0,
+            ]),
+            series([
+                1.0 / 2.0,
+                -1.0 / 6.0,
+                1.0 / 24.0,
+                -1.0 / 120.0,
+                1.0 / 720.0,
+                -1.0 / 5040.0,
+            ]),
+        )
+    } else {
+        let em1 = (-x).exp_m1();
+        (-em1 / x, (x + em1) / (x * x))
+    };
+    ((-x).exp(), dt * s1, dt * dt * s2 / m, dt * s1 / m)
 }
 
 impl Delay {
