@@ -338,6 +338,34 @@ proptest! {
         let _ = Controller::from_flat(&b);
     }
 
+    /// The options of the boundary form, the latency compensation and the torque limit, with
+    /// any values: refused or accepted, never a panic; an accepted controller round-trips.
+    #[test]
+    fn new_options_never_panic(
+        noise in any3(), latency in 0usize..80, limit in ANY, braking in proptest::option::of(any3()),
+        boundary in any::<bool>(),
+        steps in prop::collection::vec((any3(), any3(), proptest::option::of(ANY)), 1..12),
+    ) {
+        let opts = ControllerOptions {
+            observer: if boundary { ObserverKind::Boundary } else { ObserverKind::Implicit },
+            noise: noise.into(),
+            latency,
+            torque_limit: limit,
+            braking: braking.map(Vector3::from),
+            ..ControllerOptions::default()
+        };
+        let Ok(mut c) = Controller::new(Robot::paper(), Gains::paper(), opts) else { return Ok(()) };
+        let z = Vector3::zeros();
+        for (y, p, t) in steps {
+            let _ = c.step_at(&y.into(), &p.into(), &z, &z, t);
+            c.set_applied_force(&c.last_force());
+        }
+        let flat = c.to_flat();
+        let d = Controller::from_flat(&flat);
+        prop_assert!(d.is_ok(), "{d:?}");
+        prop_assert_eq!(bits(&d.unwrap().to_flat()), bits(&flat));
+    }
+
     // --- what is accepted gives finite outputs ----------------------------------------------
 
     #[test]
