@@ -42,6 +42,7 @@ _F = NDArray[np.float64]
 DEFAULT_DT: float
 """Default control period (s): 1 ms."""
 DEFAULT_OBSERVER: str
+BOUNDARY_SIGMAS: float
 """Default observer form: ``'implicit'``."""
 DEFAULT_SUBSTEPS: int
 """Default sub-steps per period of the paper plant."""
@@ -368,10 +369,30 @@ class Controller:
         Gains (default: ``Gains()``).
     dt : float
         Control period (s), default 1e-3.
-    observer : {"implicit", "explicit"}
+    observer : {"implicit", "explicit", "boundary"}
         Discretization of the observer (docs/model.md, section 4.1); default "implicit".
+        "boundary" is the implicit form with ``sat(e / width)`` instead of ``sign(e)``, the
+        layer's width ``BOUNDARY_SIGMAS * noise`` (3 sigma; section 4.2): for noisy poses.
     rejection : bool
         Subtract the disturbance estimate from the control law (default True).
+    noise : float or sequence of 3, optional
+        Declared standard deviation of the measurement noise (m, m, rad), per axis; sets the
+        boundary observer's layer width (required to be zero, i.e. left out, with the others).
+    latency : int
+        Declared measurement latency in control periods, 0-64 (default 0): the measurement of
+        a step is the pose that many periods earlier. The observer runs on it with the force
+        sent then, and the law on the pose predicted for now with the nominal model and the
+        forces sent since (docs/model.md, section 6.1).
+    torque_limit : float, optional
+        Per-wheel torque limit known to the controller (N m; None or inf: none). The force is
+        scaled as a whole so that no wheel torque exceeds it (the direction of the generalized
+        force kept), the observer takes the scaled force as applied, and the law's position
+        term follows a braking curve so that a large saturated step does not overshoot
+        (docs/model.md, section 6.2).
+    braking : float or sequence of 3, optional
+        The deceleration the robot can brake at per axis (m/s^2, m/s^2, rad/s^2), when lower
+        than the torque limit allows (wheel traction: a wheel torque beyond it slips); the
+        braking curve uses half of the lower of the two. Default: the torque limit's.
     strict : bool
         Raise on an invalid or gated measurement instead of holding (default False).
     dt_min, dt_max : float
@@ -401,6 +422,10 @@ class Controller:
         innovation_gate: float | None = None,
         shaping_rate: _PerAxis | None = None,
         shaping_jerk: _PerAxis | None = None,
+        noise: _PerAxis | None = None,
+        latency: int | None = 0,
+        torque_limit: float | None = None,
+        braking: _PerAxis | None = None,
     ) -> Controller: ...
     def set_shaping(self, rate: _PerAxis | None = None, jerk: _PerAxis | None = None) -> None:
         """Actuator-signal shaping (the paper's future work 3): rate (N/s; N m/s on theta) and
@@ -518,7 +543,28 @@ class Controller:
         """Control period (s)."""
     @property
     def observer(self) -> str:
-        """ "implicit" or "explicit"."""
+        """ "implicit", "explicit" or "boundary"."""
+    @property
+    def noise(self) -> _F:
+        """Declared measurement-noise standard deviation (m, m, rad); zero unless declared."""
+    @property
+    def torque_limit(self) -> float:
+        """Per-wheel torque limit known to the controller (N m); inf: none."""
+    @property
+    def braking_deceleration(self) -> _F:
+        """Braking deceleration per axis that the torque limit allows the law's conditioning
+        (m/s^2, m/s^2, rad/s^2; docs/model.md, section 6.2)."""
+    @property
+    def latency(self) -> int:
+        """Declared measurement latency (control periods; 0: none)."""
+    @property
+    def predicted_pose(self) -> _F:
+        """The pose predicted for now from the delayed estimate (m, m, rad), what the law uses
+        with a declared latency; ``x1_hat`` without one."""
+    @property
+    def boundary_width(self) -> _F:
+        """Boundary-layer width ``BOUNDARY_SIGMAS * noise`` of the boundary observer (m, m,
+        rad); zero with the other observers."""
     @property
     def rejection(self) -> bool:
         """Whether the disturbance estimate is subtracted in the law (eq. 17)."""

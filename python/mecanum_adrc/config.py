@@ -11,7 +11,12 @@ Schema (units in brackets)::
                   friction = [mu_x, mu_y, mu_theta] [N s/m, N s/m, N m s/rad]
     [gains]       c1 [1/s], c2 [1/s^2], c3 [m/s^2], cutoff [rad/s], k1 [1/s^2], k2 [1/s]
                   (each a number or a list of 3)
-    [controller]  dt [s], observer = "implicit" | "explicit", rejection = true | false
+    [controller]  dt [s], observer = "implicit" | "explicit" | "boundary",
+                  rejection = true | false,
+                  noise [m, m, rad] (declared pose-noise sigma, a number or a list of 3; sets
+                  the boundary observer's layer width 3 sigma; only with "boundary"),
+                  latency [periods] (declared measurement latency, 0-64, compensated),
+                  torque_limit [N m] (per-wheel limit known to the controller: anti-windup)
     [experiment]  start, goal [m, m, rad], duration [s], settle [s],
                   plant = "wheeled" | "paper" | "mujoco" (needs mecanum-adrc[mujoco]),
                   sensors = "odometry_imu" | "tracker" | "odometry" | "ideal" (wheeled plant),
@@ -68,11 +73,18 @@ _GAIN_KEYS = ("c1", "c2", "c3", "cutoff", "k1", "k2")
 
 @dataclass(frozen=True)
 class ControllerConfig:
-    """Controller options: period ``dt`` (s), observer discretization, rejection switch."""
+    """Controller options: period ``dt`` (s), observer discretization, rejection switch, and
+    the declared pose-noise standard deviation ``noise`` (m, m, rad; a number or 3) of the
+    boundary observer (None: not declared), and the declared measurement ``latency`` (whole
+    control periods; None: none), and the per-wheel ``torque_limit`` known to the controller
+    (N m; None: none)."""
 
     dt: float = 1e-3
     observer: str = "implicit"
     rejection: bool = True
+    noise: float | tuple[float, ...] | None = None
+    latency: int | None = None
+    torque_limit: float | None = None
 
 
 @dataclass(frozen=True)
@@ -156,7 +168,10 @@ class Config:
         equivalent = getattr(plant, "equivalent_robot", None)
         if self.experiment.controller_model == "equivalent" and callable(equivalent):
             robot = equivalent()
-        return _core.Controller(robot, self.gains, c.dt, observer=c.observer, rejection=c.rejection)
+        return _core.Controller(
+            robot, self.gains, c.dt, observer=c.observer, rejection=c.rejection,
+            noise=c.noise, latency=c.latency, torque_limit=c.torque_limit,
+        )  # fmt: skip
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data (floats, lists, strings), the TOML document's content."""
@@ -164,7 +179,11 @@ class Config:
         return {
             "robot": {k: _plain(getattr(r, k)) for k in _ROBOT_KEYS},
             "gains": {k: _plain(getattr(g, k)) for k in _GAIN_KEYS},
-            "controller": dataclasses.asdict(self.controller),
+            "controller": {
+                k: list(v) if isinstance(v, tuple) else v
+                for k, v in dataclasses.asdict(self.controller).items()
+                if v is not None  # TOML has no null: an undeclared noise is left out
+            },
             "experiment": {k: _plain(v) for k, v in dataclasses.asdict(self.experiment).items()},
         }
 
@@ -307,7 +326,11 @@ def from_dict(data: Mapping[str, Any]) -> Config:
         )
     robot = _core.Robot(**_section(data, "robot", _ROBOT_KEYS))
     gains = _core.Gains(**_section(data, "gains", _GAIN_KEYS))
-    ctrl_sec = _section(data, "controller", ("dt", "observer", "rejection"))
+    ctrl_sec = _section(
+        data, "controller", ("dt", "observer", "rejection", "noise", "latency", "torque_limit")
+    )
+    if isinstance(ctrl_sec.get("noise"), list):
+        ctrl_sec["noise"] = tuple(ctrl_sec["noise"])
     controller = dataclasses.replace(ControllerConfig(), **ctrl_sec)
     exp_keys = tuple(f.name for f in dataclasses.fields(ExperimentConfig))
     experiment = _experiment(_section(data, "experiment", exp_keys))

@@ -275,7 +275,7 @@ proptest! {
         let _ = Butterworth3::new(wc, dt);
         let r = robot.clone().unwrap_or_default();
         let g = gains.clone().unwrap_or_default();
-        let _ = Controller::new(r, g, ControllerOptions { dt, observer: k, rejection });
+        let _ = Controller::new(r, g, ControllerOptions { dt, observer: k, rejection, noise: Vector3::zeros(), latency: 0, torque_limit: f64::INFINITY, braking: None });
         let _ = ObserverGains::new(ga.0, ga.1, ga.2);
         let raw = ObserverGains { c1: ga.0.into(), c2: ga.1.into(), c3: ga.2.into() };
         if let Ok(mut o) = Observer::new(&r, raw, dt, k) {
@@ -329,13 +329,41 @@ proptest! {
     ) {
         let r = robot_from(ra).unwrap_or_default();
         let g = gains_from(ga).unwrap_or_default();
-        let opts = ControllerOptions { dt, observer: k, rejection: true };
+        let opts = ControllerOptions { dt, observer: k, rejection: true, noise: Vector3::zeros(), latency: 0, torque_limit: f64::INFINITY, braking: None };
         let Ok(mut c) = Controller::new(r, g, opts) else { return Ok(()) };
         for (y, p, v, a, t) in steps {
             let _ = c.step_at(&y.into(), &p.into(), &v.into(), &a.into(), t);
         }
         let b = c.to_flat();
         let _ = Controller::from_flat(&b);
+    }
+
+    /// The options of the boundary form, the latency compensation and the torque limit, with
+    /// any values: refused or accepted, never a panic; an accepted controller round-trips.
+    #[test]
+    fn new_options_never_panic(
+        noise in any3(), latency in 0usize..80, limit in ANY, braking in proptest::option::of(any3()),
+        boundary in any::<bool>(),
+        steps in prop::collection::vec((any3(), any3(), proptest::option::of(ANY)), 1..12),
+    ) {
+        let opts = ControllerOptions {
+            observer: if boundary { ObserverKind::Boundary } else { ObserverKind::Implicit },
+            noise: noise.into(),
+            latency,
+            torque_limit: limit,
+            braking: braking.map(Vector3::from),
+            ..ControllerOptions::default()
+        };
+        let Ok(mut c) = Controller::new(Robot::paper(), Gains::paper(), opts) else { return Ok(()) };
+        let z = Vector3::zeros();
+        for (y, p, t) in steps {
+            let _ = c.step_at(&y.into(), &p.into(), &z, &z, t);
+            c.set_applied_force(&c.last_force());
+        }
+        let flat = c.to_flat();
+        let d = Controller::from_flat(&flat);
+        prop_assert!(d.is_ok(), "{d:?}");
+        prop_assert_eq!(bits(&d.unwrap().to_flat()), bits(&flat));
     }
 
     // --- what is accepted gives finite outputs ----------------------------------------------
@@ -398,7 +426,7 @@ proptest! {
         ra in robot_args(), ga in gain_args(), dt in loose(), k in kind(), y in bounded3(1.0),
     ) {
         let (Ok(r), Ok(g)) = (robot_from(ra), gains_from(ga)) else { return Ok(()) };
-        let opts = ControllerOptions { dt, observer: k, rejection: true };
+        let opts = ControllerOptions { dt, observer: k, rejection: true, noise: Vector3::zeros(), latency: 0, torque_limit: f64::INFINITY, braking: None };
         let Ok(mut c) = Controller::new(r, g, opts)
         else { return Ok(()) };
         prop_assert!(all_finite(&controller_outputs(&c)));
@@ -545,7 +573,7 @@ proptest! {
             (prop_oneof![Just(Vector3::zeros()), bounded3(1e3)], bounded3(1e3), bounded3(1e3),
              bounded3(1e3), 0.0..5.0f64), 1..40),
     ) {
-        let opts = ControllerOptions { dt, observer: k, rejection: true };
+        let opts = ControllerOptions { dt, observer: k, rejection: true, noise: Vector3::zeros(), latency: 0, torque_limit: f64::INFINITY, braking: None };
         let Ok(mut c) = Controller::new(r, g, opts)
         else { return Ok(()) };
         let mut t = 0.0;

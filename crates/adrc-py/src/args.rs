@@ -42,7 +42,7 @@ pub mod n {
     #[rustfmt::skip]
     names!(
         acc, acc_ref, amplitude, anti_windup, back_emf_constant, bandwidth, battery_voltage,
-        body_twist, breakaway, c1, c2, c3, compensation_fraction, contact, contact_friction,
+        body_twist, braking, breakaway, c1, c2, c3, compensation_fraction, contact, contact_friction,
         controller_bandwidth, coulomb_friction, cutoff, d1, d2, disturbance, dt, dt_max, dt_min,
         efficiency, filter_ratio, first, friction, friction_compensation, friction_error,
         friction_smoothing, full, gains, gear_ratio, goal, gravity, held_scale, imu_bias,

@@ -6,7 +6,8 @@ use numpy::{PyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use crate::args::{
-    n, Flag, Limit, Obj, PerAxisLimit, Real, Rows3, Rows3Any, Text, Vec3, Vec3Any, Wraps,
+    n, Count, Flag, Limit, Obj, PerAxis, PerAxisLimit, Real, Rows3, Rows3Any, Text, Vec3, Vec3Any,
+    Wraps,
 };
 use crate::convert::{array, array_n3, check_real_dtype, out3, real, write3};
 use crate::errors::{core, in_use};
@@ -108,10 +109,10 @@ impl PyController {
     #[new]
     #[pyo3(signature = (robot=None, gains=None, dt=None, *, observer=None, rejection=None,
         strict=None, dt_min=None, dt_max=None, innovation_gate=None, shaping_rate=None,
-        shaping_jerk=None),
+        shaping_jerk=None, noise=None, latency=None, torque_limit=None, braking=None),
         text_signature = "(robot=None, gains=None, dt=0.001, *, observer='implicit', \
         rejection=True, strict=False, dt_min=None, dt_max=None, innovation_gate=None, \
-        shaping_rate=None, shaping_jerk=None)")]
+        shaping_rate=None, shaping_jerk=None, noise=None, latency=0, torque_limit=None, braking=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         robot: Option<Obj<PyRobot, n::robot>>,
@@ -125,6 +126,10 @@ impl PyController {
         innovation_gate: Option<Limit<n::innovation_gate>>,
         shaping_rate: Option<PerAxisLimit<n::shaping_rate>>,
         shaping_jerk: Option<PerAxisLimit<n::shaping_jerk>>,
+        noise: Option<PerAxis<n::noise>>,
+        latency: Option<Count<n::latency>>,
+        torque_limit: Option<Limit<n::torque_limit>>,
+        braking: Option<PerAxis<n::braking>>,
     ) -> PyResult<Self> {
         let robot = robot.map_or_else(Robot::paper, |r| r.0);
         let gains = gains.map_or_else(Gains::paper, |g| g.0);
@@ -132,6 +137,11 @@ impl PyController {
             dt: dt.map_or(ControllerOptions::DEFAULT_DT, |d| d.0),
             observer: observer.map_or(Ok(ObserverKind::DEFAULT), |o| core(o.0.parse()))?,
             rejection: rejection.is_none_or(|r| r.0),
+            noise: noise.map_or([0.0; 3], |x| x.0).into(),
+            // A count beyond usize is beyond the core's limit too: it refuses it by name.
+            latency: latency.map_or(0, |x| usize::try_from(x.0).unwrap_or(usize::MAX)),
+            torque_limit: torque_limit.map_or(f64::INFINITY, |x| x.0),
+            braking: braking.map(|b| b.0.into()),
         };
         let mut inner = core(Controller::new(robot, gains, options))?;
         let policy = policy_from(*inner.policy(), strict, dt_min, dt_max, innovation_gate);
@@ -360,10 +370,41 @@ impl PyController {
     fn dt(&self) -> f64 {
         self.inner.options().dt
     }
-    /// "implicit" or "explicit".
+    /// "implicit", "explicit" or "boundary".
     #[getter]
     fn observer(&self) -> &'static str {
         self.inner.options().observer.name()
+    }
+    /// Declared measurement-noise standard deviation (m, m, rad); zero unless declared.
+    #[getter]
+    fn noise<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.inner.options().noise.as_slice())
+    }
+    /// Per-wheel torque limit known to the controller (N m); inf: none.
+    #[getter]
+    fn torque_limit(&self) -> f64 {
+        self.inner.torque_limit()
+    }
+    /// Braking deceleration of the torque limit's conditioning (m/s^2, m/s^2, rad/s^2).
+    #[getter]
+    fn braking_deceleration<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.inner.braking_deceleration().as_slice())
+    }
+    /// Declared measurement latency (control periods; 0: none).
+    #[getter]
+    fn latency(&self) -> usize {
+        self.inner.latency()
+    }
+    /// Pose predicted for now from the delayed estimate (m, m, rad): what the law uses with a
+    /// declared latency; x1_hat without one.
+    #[getter]
+    fn predicted_pose<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.inner.predicted_pose().as_slice())
+    }
+    /// Boundary-layer width of the boundary observer, 3 x noise (m, m, rad); zero otherwise.
+    #[getter]
+    fn boundary_width<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.inner.boundary_width().as_slice())
     }
     /// Whether the disturbance estimate is subtracted in the law (eq. 17).
     #[getter]

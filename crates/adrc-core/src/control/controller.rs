@@ -6,9 +6,10 @@ use nalgebra::Vector3;
 use super::faults::{self, status, FaultPolicy};
 use super::gains::{ControllerOptions, Gains};
 use super::kernel::{self, axes, lanes, Coeffs, Inputs, State};
-use super::observer::ObserverKind;
+use super::latency::{self, Delay};
 use super::shaping::Shaper;
 use super::stability;
+use super::windup::{self, Windup};
 use crate::error::{finite, period, within, AdrcError, Result, MAX_SIGNAL};
 use crate::model::Robot;
 
@@ -21,6 +22,12 @@ pub struct Controller {
     pub(super) policy: FaultPolicy,
     /// Kernel constants of the nominal period.
     pub(super) coeffs: Coeffs,
+    /// Boundary-layer width (m, m, rad) of the boundary observer; zero otherwise.
+    pub(super) width: Vector3<f64>,
+    /// Latency compensation: the ring of sent forces and the predictor.
+    pub(super) delay: Delay,
+    /// Torque limit: braking-curve conditioning and direction-keeping scaling.
+    pub(super) windup: Windup,
     /// Observer, filter and output state (see `kernel`).
     pub(super) state: State,
     /// Run the AVX copy of the kernel.
@@ -43,8 +50,23 @@ impl Controller {
     pub fn new(robot: Robot, gains: Gains, options: ControllerOptions) -> Result<Self> {
         let dt = period("dt", options.dt)?;
         let policy = FaultPolicy::for_period(dt);
-        stability::check(&robot, &gains, dt, options.observer, options.rejection)?;
-        let coeffs = Coeffs::new(&robot, &gains, dt, options.rejection)?;
+        let width = options.boundary_width()?;
+        let delay = Delay::new(&robot, dt, latency::latency(options.latency)?);
+        let limit = windup::torque_limit(options.torque_limit)?;
+        let declared = options
+            .braking
+            .map(|b| windup::braking(b.into()))
+            .transpose()?;
+        let windup = Windup::new(&robot, &gains.k1, &gains.k2, limit, declared);
+        stability::check(
+            &robot,
+            &gains,
+            dt,
+            options.observer,
+            options.rejection,
+            &width,
+        )?;
+        let coeffs = Coeffs::new(&robot, &gains, dt, options.rejection, &width)?;
         policy.validate(dt, gains.cutoff.max())?;
         Ok(Self {
             robot,
@@ -52,6 +74,9 @@ impl Controller {
             options,
             policy,
             coeffs,
+            width,
+            delay,
+            windup,
             state: State::default(),
             simd: kernel::simd_available(),
             shaper: Shaper::off(),
@@ -72,6 +97,9 @@ impl Controller {
             ..State::default()
         };
         self.sync_prediction();
+        self.delay.clear();
+        self.delay.q = self.state.x1;
+        self.delay.v = self.state.x2;
         self.shaper.set_state(Vector3::zeros(), Vector3::zeros());
         self.t_last = f64::NAN;
         self.pending = 0.0;
@@ -110,13 +138,14 @@ impl Controller {
     /// controller is left unchanged.
     pub fn set_gains(&mut self, gains: Gains) -> Result<()> {
         let dt = self.options.dt;
-        let coeffs = Coeffs::new(&self.robot, &gains, dt, self.options.rejection)?;
+        let coeffs = Coeffs::new(&self.robot, &gains, dt, self.options.rejection, &self.width)?;
         stability::check(
             &self.robot,
             &gains,
             dt,
             self.options.observer,
             self.options.rejection,
+            &self.width,
         )?;
         self.policy.validate(dt, gains.cutoff.max())?;
         let m_c3 = coeffs.mc3;
@@ -134,6 +163,8 @@ impl Controller {
         }
         self.gains = gains;
         self.coeffs = coeffs;
+        let w = &self.windup;
+        self.windup = Windup::new(&self.robot, &gains.k1, &gains.k2, w.limit, w.declared);
         self.state.yf = lanes(&z);
         self.sync_prediction();
         Ok(())
@@ -216,6 +247,11 @@ impl Controller {
                 status::MEASUREMENT_INVALID
             };
             self.status = flag | (self.status & status::DIVERGED);
+            if self.delay.is_on() {
+                // The held force is sent again: the ring counts periods.
+                let tau = self.state.tau;
+                self.delay.push(&tau);
+            }
             return Ok(self.last_force());
         }
         let dt = raw_dt.clamp(self.policy.dt_min, self.policy.dt_max);
@@ -231,8 +267,14 @@ impl Controller {
         }
         // Another interval: its own constants (always valid: the policy keeps dt_max below
         // Nyquist), the prediction over it, and afterwards the nominal prediction again.
-        let c = Coeffs::new(&self.robot, &self.gains, dt, self.options.rejection)
-            .unwrap_or(self.coeffs);
+        let c = Coeffs::new(
+            &self.robot,
+            &self.gains,
+            dt,
+            self.options.rejection,
+            &self.width,
+        )
+        .unwrap_or(self.coeffs);
         self.state.pred = c.prediction(&self.state);
         self.run(Some(&c), y, pos_ref, vel_ref, acc_ref);
         Ok(self.finish(true))
@@ -252,20 +294,74 @@ impl Controller {
             return; // holds the last finite output until a reset
         }
         let held = self.state.tau;
-        let implicit = self.options.observer == ObserverKind::Implicit;
         let c = other.unwrap_or(&self.coeffs);
+        if self.delay.is_on() {
+            // The observer's period ended d periods ago: the force sent then.
+            self.state.tau = self.delay.ago(self.delay.periods);
+            self.state.pred = c.prediction(&self.state);
+        }
         kernel::step(
-            implicit,
+            self.options.observer,
             self.simd,
             c,
             &mut self.state,
             &Inputs { y, p, v, a },
         );
+        if self.delay.is_on() {
+            self.compensate(y);
+        }
+        if self.windup.is_on() {
+            self.limit_torque(y, p);
+        }
         let t = &self.state.tau;
         // x * 0 is 0 for every finite x and NaN for inf and NaN: one compare for three lanes.
         if t[0] * 0.0 + t[1] * 0.0 + t[2] * 0.0 != 0.0 {
             self.diverged(held);
         }
+    }
+
+    /// Latency: the kernel's law used the delayed measurement and velocity estimate; move it to
+    /// the pose and mean velocity predicted for now (section 6.1; the law is affine in both).
+    fn compensate(&mut self, y: &Vector3<f64>) {
+        let st = &self.state;
+        let c = &self.coeffs;
+        let mut vbar = st.x2;
+        let mut extra = [0.0; kernel::LANES];
+        for i in 0..3 {
+            vbar[i] += c.vgain[i] * st.yf[i];
+            if self.options.rejection {
+                extra[i] = c.mc3[i] * st.yf[i];
+            }
+        }
+        let (q, v) = self.delay.predict(&st.x1, &vbar, &extra);
+        let y = lanes(y);
+        let mut dq = [0.0; kernel::LANES];
+        let mut dv = [0.0; kernel::LANES];
+        for i in 0..3 {
+            dq[i] = q[i] - y[i];
+            dv[i] = v[i] - vbar[i];
+        }
+        let shift = c.law_shift(&dq, &dv);
+        for (t, s) in self.state.tau.iter_mut().zip(shift) {
+            *t += s;
+        }
+    }
+
+    /// Torque limit (section 6.2): braking-curve conditioning on the position error of the pose
+    /// the law used, scaling to the limit at its heading; the observer takes the result as
+    /// applied.
+    fn limit_torque(&mut self, y: &Vector3<f64>, p: &Vector3<f64>) {
+        let q = if self.delay.is_on() {
+            self.delay.q
+        } else {
+            lanes(y)
+        };
+        let mut e = [0.0; kernel::LANES];
+        for i in 0..3 {
+            e[i] = q[i] - p[i];
+        }
+        self.windup.apply(&mut self.state.tau, &e, q[2]);
+        self.sync_prediction();
     }
 
     /// The kernel produced a non-finite force: hold the last finite one and flag it.
@@ -274,6 +370,15 @@ impl Controller {
     fn diverged(&mut self, held: kernel::Lanes) {
         self.state.tau = held;
         self.status |= status::DIVERGED;
+    }
+
+    /// After a step with latency: the force sent is recorded (after shaping).
+    #[inline]
+    fn record_sent(&mut self) {
+        if self.delay.is_on() {
+            let tau = self.state.tau;
+            self.delay.push(&tau);
+        }
     }
 
     /// After the kernel: shaping, and the prediction recomputed when the output was changed
@@ -287,6 +392,7 @@ impl Controller {
         } else if recompute {
             self.sync_prediction();
         }
+        self.record_sent();
         axes(&self.state.tau)
     }
 
@@ -397,6 +503,9 @@ impl Controller {
     pub fn set_applied_force(&mut self, tau: &Vector3<f64>) {
         self.state.tau = lanes(tau);
         self.sync_prediction();
+        if self.delay.is_on() {
+            self.delay.replace_last(&self.state.tau);
+        }
     }
 
     /// The robot model in use.
@@ -410,6 +519,33 @@ impl Controller {
     /// The options in use.
     pub fn options(&self) -> &ControllerOptions {
         &self.options
+    }
+    /// Per-wheel torque limit known to the controller (N m; infinite: none).
+    pub fn torque_limit(&self) -> f64 {
+        self.windup.limit
+    }
+    /// The braking deceleration per axis that the torque limit allows the conditioning
+    /// (m/s², m/s², rad/s²; section 6.2).
+    pub fn braking_deceleration(&self) -> Vector3<f64> {
+        self.windup.braking()
+    }
+    /// Declared measurement latency (periods; 0: none).
+    pub fn latency(&self) -> usize {
+        self.delay.periods
+    }
+    /// The pose predicted for now from the delayed estimate (m, m, rad; section 6.1): with a
+    /// declared latency, what the law uses; without, the position estimate.
+    pub fn predicted_pose(&self) -> Vector3<f64> {
+        if self.delay.is_on() {
+            axes(&self.delay.q)
+        } else {
+            self.position_estimate()
+        }
+    }
+    /// Boundary-layer width of the boundary observer (m, m, rad; `docs/model.md`, section
+    /// 4.2); zero with the other observers.
+    pub fn boundary_width(&self) -> Vector3<f64> {
+        self.width
     }
     /// Observer position estimate xh1 (m, m, rad).
     pub fn position_estimate(&self) -> Vector3<f64> {

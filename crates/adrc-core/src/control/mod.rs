@@ -11,12 +11,14 @@ pub mod faults;
 pub mod gains;
 mod kernel;
 pub mod ladrc;
+pub mod latency;
 pub mod observer;
 pub mod pid;
 pub mod shaping;
 pub mod snapshot;
 pub mod stability;
 pub mod tuning;
+pub mod windup;
 
 use nalgebra::Vector3;
 

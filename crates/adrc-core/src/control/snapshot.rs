@@ -8,14 +8,20 @@ use super::controller::Controller;
 use super::faults::FaultPolicy;
 use super::gains::{ControllerOptions, Gains};
 use super::kernel::{lanes, Lanes};
+use super::latency::{MAX_LATENCY, SLOTS};
 use super::observer::ObserverKind;
 use crate::error::{AdrcError, Result};
 use crate::model::Robot;
 
 /// Version of the layout; bumped whenever it changes.
-pub const SNAPSHOT_VERSION: f64 = 3.0;
+pub const SNAPSHOT_VERSION: f64 = 6.0;
 /// Number of values in a snapshot.
-pub const SNAPSHOT_LEN: usize = 1 + 9 + 18 + 3 + 4 + 15 + 6 + 9 + 5 + 12;
+pub const SNAPSHOT_LEN: usize = 1 + 9 + 18 + 3 + 4 + 15 + 6 + 9 + 5 + 12 + TAIL;
+/// The values appended since version 3: the declared noise (3, version 4); the latency, the
+/// ring of sent forces oldest first and the last prediction (1 + 3 SLOTS + 6, version 5); the
+/// torque limit and the declared braking deceleration (1 + 3, version 6; infinite and NaN when
+/// off).
+const TAIL: usize = 3 + 1 + 3 * SLOTS + 6 + 4;
 
 fn push(out: &mut Vec<f64>, v: &Vector3<f64>) {
     out.extend_from_slice(v.as_slice());
@@ -85,6 +91,7 @@ impl Controller {
         let kind = match self.options.observer {
             ObserverKind::Explicit => 0.0,
             ObserverKind::Implicit => 1.0,
+            ObserverKind::Boundary => 2.0,
         };
         out.extend_from_slice(&[
             self.options.dt,
@@ -119,6 +126,19 @@ impl Controller {
         for v in [&rate, &jerk, &f, &r] {
             push(&mut out, v);
         }
+        // Version 4: the options added since, at the end (the earlier offsets are unchanged).
+        push(&mut out, &self.options.noise);
+        out.push(self.delay.periods as f64);
+        for row in self.delay.rows() {
+            push(&mut out, &row);
+        }
+        push_lanes(&mut out, &self.delay.q);
+        push_lanes(&mut out, &self.delay.v);
+        out.push(self.windup.limit);
+        push(
+            &mut out,
+            &self.windup.declared.unwrap_or(Vector3::repeat(f64::NAN)),
+        );
         out
     }
 
@@ -148,12 +168,29 @@ impl Controller {
         let (cutoff, k1, k2) = (rd.three(), rd.three(), rd.three());
         let gains = Gains::new(c1, c2, c3, cutoff, k1, k2)?;
         let dt = rd.one();
-        let observer = if flag("observer", rd.one())? {
-            ObserverKind::Implicit
-        } else {
-            ObserverKind::Explicit
+        let observer = match rd.one() {
+            0.0 => ObserverKind::Explicit,
+            1.0 => ObserverKind::Implicit,
+            2.0 => ObserverKind::Boundary,
+            x => {
+                return Err(AdrcError::OutOfRange {
+                    name: "observer",
+                    expected: "0 (explicit), 1 (implicit) or 2 (boundary)".into(),
+                    value: x,
+                })
+            }
         };
         let rejection = flag("rejection", rd.one())?;
+        let tail = SNAPSHOT_LEN - TAIL;
+        let noise = Vector3::new(data[tail], data[tail + 1], data[tail + 2]);
+        let periods = data[tail + 3];
+        if !(periods.fract() == 0.0 && (0.0..=MAX_LATENCY as f64).contains(&periods)) {
+            return Err(AdrcError::OutOfRange {
+                name: "latency",
+                expected: format!("a whole number of periods in [0, {MAX_LATENCY}]"),
+                value: periods,
+            });
+        }
         let mut c = Controller::new(
             robot,
             gains,
@@ -161,6 +198,21 @@ impl Controller {
                 dt,
                 observer,
                 rejection,
+                noise,
+                latency: periods as usize,
+                torque_limit: data[SNAPSHOT_LEN - 4],
+                braking: {
+                    let b = Vector3::new(
+                        data[SNAPSHOT_LEN - 3],
+                        data[SNAPSHOT_LEN - 2],
+                        data[SNAPSHOT_LEN - 1],
+                    );
+                    if b.iter().all(|x| x.is_nan()) {
+                        None
+                    } else {
+                        Some(b)
+                    }
+                },
             },
         )?;
         let policy = FaultPolicy {
@@ -229,6 +281,21 @@ impl Controller {
         c.held = held as u32;
         c.fault_count = faults as u64;
         c.shaper.set_state(shaped, shaped_rate);
+        let mut rd = Reader { data, at: tail + 4 };
+        for _ in 0..SLOTS {
+            let row = rd.v3();
+            c.delay.push(&lanes(&row));
+        }
+        let (q, v) = (rd.v3(), rd.v3());
+        let finite = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite());
+        if !(c.delay.rows().all(|r| finite(&r)) && finite(&q) && finite(&v)) {
+            return Err(AdrcError::OutOfRange {
+                name: "state",
+                expected: "finite sent forces and prediction".into(),
+                value: f64::NAN,
+            });
+        }
+        (c.delay.q, c.delay.v) = (lanes(&q), lanes(&v));
         Ok(c)
     }
 }
@@ -239,8 +306,24 @@ mod tests {
 
     #[test]
     fn round_trip_continues_bit_identically() {
-        let mut a =
-            Controller::new(Robot::paper(), Gains::paper(), ControllerOptions::default()).unwrap();
+        let boundary = ControllerOptions {
+            observer: ObserverKind::Boundary,
+            noise: Vector3::new(1e-5, 2e-5, 1e-4),
+            ..Default::default()
+        };
+        let delayed = ControllerOptions {
+            latency: 7,
+            torque_limit: 1.5,
+            braking: Some(Vector3::new(2.0, 2.0, 20.0)),
+            ..boundary
+        };
+        for opts in [ControllerOptions::default(), boundary, delayed] {
+            round_trip(opts);
+        }
+    }
+
+    fn round_trip(opts: ControllerOptions) {
+        let mut a = Controller::new(Robot::paper(), Gains::paper(), opts).unwrap();
         let z = Vector3::zeros();
         for k in 0..500 {
             let y = Vector3::new(1e-4 * k as f64, -2e-4 * k as f64, 1e-5);

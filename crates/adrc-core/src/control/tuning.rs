@@ -16,7 +16,8 @@
 //!   of the innovation (`sqrt(6) sigma`, a second difference of the noise), so that the sign
 //!   term stays in its linear regime, and is at least the actuators' reach `F_max / M`.
 //!
-//! The returned gains pass [`super::stability::check`] for both observer forms.
+//! The returned gains pass [`super::stability::check`] for every observer form (the boundary
+//! layer at the width of the declared noise).
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -290,8 +291,16 @@ pub fn tune(robot: &Robot, dt: f64, spec: &TuneSpec) -> Result<Tuning> {
         v(k1),
         v(k2),
     )?;
-    for kind in [ObserverKind::Implicit, ObserverKind::Explicit] {
-        stability::check(robot, &gains, dt, kind, true)?;
+    // Stable in every observer form: the sign forms (no layer) and the boundary layer at the
+    // width the declared noise gives it (docs/model.md, section 4.2).
+    let none = Vector3::zeros();
+    let layer = ObserverKind::BOUNDARY_SIGMAS * Vector3::from(spec.noise);
+    for (kind, width) in [
+        (ObserverKind::Implicit, &none),
+        (ObserverKind::Explicit, &none),
+        (ObserverKind::Boundary, &layer),
+    ] {
+        stability::check(robot, &gains, dt, kind, true, width)?;
     }
     Ok(Tuning {
         gains,
@@ -537,8 +546,13 @@ mod tests {
             let infeasible = |s: &TuneSpec| (0..3).any(|i| floor(s, i));
             prop_assume!(!infeasible(&s));
             let t = tune(&r, dt, &s).unwrap();
-            for kind in [ObserverKind::Implicit, ObserverKind::Explicit] {
-                prop_assert!(stability::check(&r, &t.gains, dt, kind, true).is_ok());
+            let layer = ObserverKind::BOUNDARY_SIGMAS * Vector3::from(s.noise);
+            for (kind, width) in [
+                (ObserverKind::Implicit, Vector3::zeros()),
+                (ObserverKind::Explicit, Vector3::zeros()),
+                (ObserverKind::Boundary, layer),
+            ] {
+                prop_assert!(stability::check(&r, &t.gains, dt, kind, true, &width).is_ok());
             }
             let ns = TuneSpec { noise: s.noise.map(|x| x * grow + 1e-7), ..s };
             prop_assume!(!infeasible(&ns));
