@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -101,8 +103,6 @@ def test_write_chooses_the_format_by_extension(result, tmp_path):
 
 
 def test_a_dropout_nan_survives_every_format(tmp_path):
-    import dataclasses
-
     res = _run(PaperPlant())
     measured = res.measured.copy()
     measured[5] = np.nan
@@ -113,3 +113,120 @@ def test_a_dropout_nan_survives_every_format(tmp_path):
     if pytest.importorskip("mcap"):
         back = logs.read_mcap(res.to_mcap(tmp_path / "a.mcap"))["/measured"]
         np.testing.assert_array_equal(back["y"], measured[:, 1])
+
+
+# simulate(log=...) and compare --log: the files read back equal the in-memory runs ---------
+
+
+@pytest.mark.parametrize("suffix", [".parquet", ".csv", ".mcap"])
+def test_simulate_writes_the_log_it_returns(tmp_path, suffix):
+    if suffix != ".csv":
+        pytest.importorskip("pyarrow.parquet" if suffix == ".parquet" else "mcap")
+    ref = grid(cubic([0, 0, 0], [-0.2, 0.2, 0.1], duration=0.3), 1e-3, t_end=0.4)
+    path = tmp_path / f"run{suffix}"
+    res = simulate(
+        Controller(), WheeledPlant(), ref.position, ref.velocity, ref.acceleration, log=path
+    )
+    if suffix == ".parquet":
+        table = pytest.importorskip("pyarrow.parquet").read_table(path)
+        back = {k: table.column(k).to_numpy() for k in table.column_names}
+    elif suffix == ".csv":
+        back = logs.read_csv(path)
+    else:
+        back = {"time": logs.read_mcap(path)["/pose"]["time"]}
+        back |= {f"pose_{a}": logs.read_mcap(path)["/pose"][a] for a in ("x", "y", "theta")}
+    exp = _expected(res)
+    for k, v in back.items():
+        np.testing.assert_array_equal(v, exp[k], err_msg=k)
+    assert len(back) == (len(exp) if suffix != ".mcap" else 4)
+
+
+def test_simulate_refuses_a_bad_log_before_the_run(tmp_path, monkeypatch):
+    from mecanum_adrc import simulation
+
+    def never(*args, **kwargs):
+        raise AssertionError("the run started")
+
+    monkeypatch.setattr(simulation, "_run", never)
+    z = np.zeros((10, 3))
+    with pytest.raises(InvalidParameterError, match=r"^log: unknown log format '\.txt'"):
+        simulate(Controller(), PaperPlant(), z, log=tmp_path / "a.txt")
+    monkeypatch.setitem(__import__("sys").modules, "mcap.writer", None)
+    with pytest.raises(InvalidParameterError, match=r"log: mcap logs need mcap.*\[logs\]"):
+        simulate(Controller(), PaperPlant(), z, log=tmp_path / "a.mcap")
+    assert not list(tmp_path.iterdir())
+
+
+def test_compare_log_writes_every_profile_and_controller(tmp_path):
+    pq = pytest.importorskip("pyarrow.parquet")
+    pytest.importorskip("mcap")
+    from mecanum_adrc.cli import main
+    from mecanum_adrc.config import default_config
+    from mecanum_adrc.experiments import run_controllers
+
+    argv = ["compare", "--quiet", "--plant", "paper", "--profiles", "step,cubic"]
+    argv += ["--duration", "0.5", "--settle", "0.2"]
+    argv += ["--controller", "adrc,pid", "--log", str(tmp_path / "logs")]
+    assert main([*argv, "--log-format", "mcap,parquet,csv"]) == 0
+    cfg = default_config()
+    exp = dataclasses.replace(
+        cfg.experiment, plant="paper", profiles=("step", "cubic"), duration=0.5, settle=0.2
+    )
+    cfg = dataclasses.replace(cfg, experiment=exp)
+    runs = run_controllers(cfg, ("adrc", "pid"))
+    files = sorted(
+        p.relative_to(tmp_path / "logs").as_posix() for p in (tmp_path / "logs").rglob("*.*")
+    )
+    assert files == sorted(
+        f"{c}/{k}.{e}"
+        for c in ("adrc", "pid")
+        for k in ("step", "cubic")
+        for e in ("mcap", "parquet", "csv")
+    )
+    for c, result in runs.items():
+        for kind, run in result.runs.items():
+            exp = _expected(run.result)
+            table = pq.read_table(tmp_path / "logs" / c / f"{kind}.parquet")
+            assert table.column_names == list(exp)
+            for k, v in exp.items():
+                np.testing.assert_array_equal(table.column(k).to_numpy(), v, strict=True)
+            csv = logs.read_csv(tmp_path / "logs" / c / f"{kind}.csv")
+            for k, v in exp.items():
+                np.testing.assert_array_equal(csv[k], v)
+            tau = logs.read_mcap(tmp_path / "logs" / c / f"{kind}.mcap")["/tau"]
+            np.testing.assert_array_equal(tau["x"], run.result.tau[:, 0])
+            np.testing.assert_array_equal(tau["log_time"], np.round(run.result.time * 1e9))
+
+
+def test_compare_log_of_one_controller_is_flat_and_parquet_by_default(tmp_path):
+    pytest.importorskip("pyarrow.parquet")
+    from mecanum_adrc.cli import main
+
+    argv = ["compare", "--quiet", "--plant", "paper", "--profiles", "cubic"]
+    argv += ["--duration", "0.3", "--settle", "0.1", "--log", str(tmp_path)]
+    assert main(argv) == 0
+    assert [p.name for p in tmp_path.iterdir()] == ["cubic.parquet"]
+
+
+@pytest.mark.parametrize(
+    ("fmt", "module", "needle"),
+    [("parquet", "pyarrow.parquet", "pyarrow"), ("mcap", "mcap.writer", "mcap")],
+)
+def test_compare_log_without_its_package_exits_2_before_any_run(
+    tmp_path, monkeypatch, capsys, fmt, module, needle
+):
+    from mecanum_adrc import cli
+
+    def never(*args, **kwargs):
+        raise AssertionError("the comparison started")
+
+    monkeypatch.setattr(cli, "run_controllers", never)
+    monkeypatch.setitem(__import__("sys").modules, module, None)
+    argv = ["compare", "--log", str(tmp_path / "logs"), "--log-format", f"csv,{fmt}"]
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1
+    assert f"--log: {fmt} logs need {needle}" in err[0] and "mecanum-adrc[logs]" in err[0]
+    assert not (tmp_path / "logs").exists()
+    assert cli.main(["compare", "--log", str(tmp_path), "--log-format", "hdf5"]) == 2
+    assert "--log-format" in capsys.readouterr().err

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import os
 import subprocess
 import sys
 
@@ -139,3 +140,88 @@ def test_wheeled_plant_trials_are_deterministic_and_vary():
         np.testing.assert_array_equal(a.metrics[key], b.metrics[key])
     assert np.all(a.metrics["peak_voltage"] > 0)  # wheel signals are recorded
     assert np.ptp(a.metrics["rmse"][:, 0]) > 0  # trials differ
+
+
+# The Dask backends: the same trials, bit for bit -------------------------------------------
+
+
+@pytest.mark.parametrize("controller", ["adrc", "ladrc", "pid"])
+def test_dask_workers_give_the_local_trials_bit_for_bit(client, controller):
+    """Trial i depends on (seed, i) only: chunks of 3 by trial index on two worker processes,
+    finishing in any order, merge into the local run's arrays."""
+    local = monte_carlo(SMALL, controller=controller, trials=10, seed=5, threads=1)
+    seen = []
+    dask = monte_carlo(
+        SMALL,
+        controller=controller,
+        trials=10,
+        seed=5,
+        chunk=3,
+        client=client,
+        progress=lambda done, total: seen.append((done, total)),
+    )
+    assert dask.metrics.keys() == local.metrics.keys()
+    for key in local.metrics:
+        np.testing.assert_array_equal(dask.metrics[key], local.metrics[key], err_msg=key)
+    assert (dask.controller, dask.plant) == (controller, "paper")
+    assert seen[0] == (0, 10) and seen[-1] == (10, 10) and len(seen) == 1 + 4  # 3+3+3+1
+    assert len(set(client.run(os.getpid).values())) == 2  # two processes really served it
+
+
+def test_dask_runs_a_python_plant_in_the_workers(client):
+    pytest.importorskip("mujoco")
+    from mecanum_adrc.config import Config, ExperimentConfig
+
+    exp = ExperimentConfig(
+        plant="mujoco", sensors="tracker", goal=(-0.1, 0.1, 0.0), duration=0.2, settle=0.05
+    )
+    cfg = Config(experiment=exp)
+    local = monte_carlo(cfg, trials=2, seed=7, threads=1)
+    dask = monte_carlo(cfg, trials=2, seed=7, chunk=1, client=client)
+    for key in local.metrics:
+        np.testing.assert_array_equal(dask.metrics[key], local.metrics[key], err_msg=key)
+    assert dask.plant == "mujoco"
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "needle"),
+    [
+        ({"workers": 2, "threads": 2}, "threads: local threads, not with workers"),
+        ({"workers": 2, "scheduler": "tcp://127.0.0.1:1"}, "give one Dask backend"),
+        ({"workers": 0}, "workers"),
+        ({"scheduler": "tcp://127.0.0.1:1"}, "scheduler: cannot connect"),
+        ({"controller": "lqr"}, "controller"),
+    ],
+)
+def test_bad_backends_are_refused_before_any_trial(kwargs, needle):
+    pytest.importorskip("distributed")
+    with pytest.raises(InvalidParameterError, match=needle):
+        monte_carlo(SMALL, trials=2, **kwargs)
+
+
+def test_cli_on_a_local_cluster_prints_the_local_statistics(tmp_path):
+    pytest.importorskip("distributed")
+    common = ["montecarlo", "--plant", "paper", "--trials", "6", "--profiles", "cubic"]
+    common += ["--seed", "2", "--quiet"]
+    docs = []
+    for extra in (["--threads", "1"], ["--workers", "1", "--chunk", "2"]):
+        js = tmp_path / f"{len(docs)}.json"
+        proc = subprocess.run(
+            [sys.executable, "-m", "mecanum_adrc", *common, *extra, "--json", str(js)],
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        assert proc.returncode == 0, proc.stderr
+        docs.append(json.loads(js.read_text()))
+    assert docs[0] == docs[1]
+    proc = subprocess.run(
+        [sys.executable, "-m", "mecanum_adrc", *common, "--workers", "2", "--threads", "2"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 2
+    assert proc.stderr.strip() == (
+        "mecanum-adrc: error: --threads: local threads, not with --workers/--scheduler"
+    )

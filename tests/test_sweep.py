@@ -36,18 +36,6 @@ def _design(**kw):
     return Design(**{**base, **kw})
 
 
-@pytest.fixture(scope="module")
-def client():
-    distributed = pytest.importorskip("distributed")
-    cluster = distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
-    )
-    c = distributed.Client(cluster)
-    yield c
-    c.close()
-    cluster.close()
-
-
 def _same_file(a, b):
     ta, tb = pq.read_table(a), pq.read_table(b)
     assert ta.equals(tb, check_metadata=True)

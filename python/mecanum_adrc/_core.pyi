@@ -597,7 +597,7 @@ class PaperPlant:
         """Sub-steps per control period."""
 
 def simulate(
-    controller: Controller,
+    controller: Controller | LinearAdrc | Pid,
     plant: PaperPlant | WheeledPlant,
     pos: ArrayLike,
     vel: ArrayLike,
@@ -608,7 +608,7 @@ def simulate(
     """Closed-loop run in Rust with the GIL released; use ``mecanum_adrc.simulate``."""
 
 def monte_carlo_trials(
-    controller: Controller,
+    controller: Controller | LinearAdrc | Pid,
     plant: PaperPlant | WheeledPlant,
     pos: ArrayLike,
     vel: ArrayLike,

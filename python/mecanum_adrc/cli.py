@@ -20,9 +20,11 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn, TypeVar
 
-from . import __version__
+from . import __version__, logs
+from ._dask import session as dask_session
 from ._io import atomic_write_text, strict_dumps
 from .config import (
+    CONTROLLERS,
     PLANTS,
     PROFILE_ORDER,
     SENSORS,
@@ -32,14 +34,26 @@ from .config import (
     load_config,
 )
 from .exceptions import InvalidParameterError, MecanumAdrcError
-from .experiments import PAPER_TABLES, ComparisonResult, run_comparison
+from .experiments import (
+    PAPER_TABLES,
+    ComparisonResult,
+    check_controllers,
+    controllers_json,
+    run_controllers,
+)
 from .labels import AXES, LABELS
 from .metrics import SUMMARY_UNITS
 from .montecarlo import Randomization, run_monte_carlo
-from .plotting import FORMATS, plot_comparison, plot_monte_carlo, require_matplotlib
+from .plotting import (
+    FORMATS,
+    plot_comparison,
+    plot_controllers,
+    plot_monte_carlo,
+    require_matplotlib,
+)
 from .sweep import load_design, sweep
 
-__all__ = ["main", "format_tables"]
+__all__ = ["main", "format_controller_tables", "format_tables"]
 
 #: Exit status after Ctrl-C (128 + SIGINT, the shell's convention).
 EXIT_INTERRUPTED = 130
@@ -98,6 +112,8 @@ def _parser() -> argparse.ArgumentParser:
         "--format", choices=FORMATS, default="png", help="file type of the figures (default png)"
     )
     c.add_argument("--json", type=Path, help="write the numbers to this JSON file")
+    _controller_argument(c)
+    _log_arguments(c)
     c.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
     m = sub.add_parser(
@@ -113,6 +129,11 @@ def _parser() -> argparse.ArgumentParser:
     m.add_argument("--trials", type=int, default=1000, help="trials per profile (default 1000)")
     m.add_argument("--seed", type=int, default=0, help="seed of the run (default 0)")
     m.add_argument("--threads", type=int, help="worker threads (default: one per core)")
+    _controller_argument(m)
+    _backend_arguments(m)
+    m.add_argument(
+        "--chunk", type=int, metavar="N", help="trials per call into Rust (per Dask task)"
+    )
     m.add_argument(
         "--profiles",
         type=lambda s: tuple(x.strip() for x in s.split(",") if x.strip()),
@@ -222,6 +243,18 @@ def _table(title: str, rows: list[tuple[str, list[str]]], header: list[str]) -> 
     return "\n".join([title, head, "-" * len(head)] + [line(n, c) for n, c in rows])
 
 
+#: The extra metrics of the tables, in order.
+_EXTRA_KEYS = (
+    "max_abs_error",
+    "settling_time",
+    "steady_state_error",
+    "iae",
+    "peak_jerk",
+    "peak_abs_tau",
+    "control_energy",
+)
+
+
 def format_tables(result: ComparisonResult) -> str:
     """The paper's Tables 2 and 3 (simulated, with the paper's hardware values in brackets) and
     the extra metrics, as text."""
@@ -244,17 +277,8 @@ def format_tables(result: ComparisonResult) -> str:
                 cells.append(cell)
             rows.append((f"{key.split('_')[0]}({a})", cells))
         blocks.append(_table(title, rows, header))
-    extra_keys = (
-        "max_abs_error",
-        "settling_time",
-        "steady_state_error",
-        "iae",
-        "peak_jerk",
-        "peak_abs_tau",
-        "control_energy",
-    )
     rows = []
-    for key in extra_keys:
+    for key in _EXTRA_KEYS:
         table = result.table(key)
         for i, a in enumerate(AXES):
             unit = SUMMARY_UNITS[key][i]
@@ -326,37 +350,146 @@ def _compare(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     if args.out is not None:
         require_matplotlib("compare --out")  # before any work
+    controllers = check_controllers(args.controller, "--controller")
+    log_formats = _log_formats(args)  # their packages checked before any work
     cfg = load_config(args.config) if args.config else default_config()
     cfg = _apply_overrides(cfg, args)
     exp, ctrl = cfg.experiment, cfg.controller
     if not args.quiet:
+        who = "" if controllers == ("adrc",) else f"controllers {', '.join(controllers)}, "
         print(
             f"mecanum-adrc {__version__}: {exp.plant} plant, move {list(exp.start)} -> "
-            f"{list(exp.goal)} (m, m, rad), T = {exp.duration} s, dt = {ctrl.dt} s, "
+            f"{list(exp.goal)} (m, m, rad), T = {exp.duration} s, dt = {ctrl.dt} s, {who}"
             f"{ctrl.observer} observer, rejection {'on' if ctrl.rejection else 'off'}",
             flush=True,
         )
-    result = _in_worker(run_comparison, cfg)
+    results = _in_worker(run_controllers, cfg, controllers)
+    single = results[controllers[0]] if len(controllers) == 1 else None
     if not args.quiet:
         print()
-        print(format_tables(result))
+        print(format_tables(single) if single is not None else format_controller_tables(results))
     if args.json is not None:
-        _write(args.json, result.dumps())
+        if controllers == ("adrc",):
+            _write(args.json, results["adrc"].dumps())  # the single-controller document
+        else:
+            _write(args.json, strict_dumps(controllers_json(results)))
         if not args.quiet:
             print(f"\nnumbers: {args.json}")
+    if args.log is not None:
+        written = _write_logs(results, args.log, log_formats)
+        if not args.quiet:
+            print(f"run logs: {len(written)} files in {args.log}")
 
     def plot() -> list[Path]:
         if args.out is None:
             return []
-        return plot_comparison(result, args.out, fmt=args.format)
+        if single is not None:
+            return plot_comparison(single, args.out, fmt=args.format)
+        return plot_controllers(results, args.out, fmt=args.format)
 
     return _finish(args, t0, "figures", plot)
+
+
+def _controller_argument(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--controller",
+        type=lambda s: tuple(x.strip() for x in s.split(",") if x.strip()),
+        default=("adrc",),
+        metavar="NAMES",
+        help=f"comma-separated controllers side by side, of {','.join(CONTROLLERS)} (default "
+        "adrc); the baselines' gains from [baselines] or derived from [gains] (the same "
+        "closed-loop bandwidth)",
+    )
+
+
+def _log_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--log",
+        type=Path,
+        metavar="DIR",
+        help="write each run's signals to DIR/<profile>.<format> (DIR/<controller>/... with "
+        "several controllers); Parquet and MCAP need the logs extra: "
+        "pip install 'mecanum-adrc[logs]'",
+    )
+    p.add_argument(
+        "--log-format",
+        default="parquet",
+        metavar="FORMATS",
+        help="comma-separated formats of --log, of parquet,csv,mcap (default parquet)",
+    )
+
+
+def _log_formats(args: argparse.Namespace) -> tuple[str, ...]:
+    """The formats of ``--log-format`` (checked, their packages present), or () without
+    ``--log``."""
+    names = tuple(x.strip() for x in args.log_format.split(",") if x.strip())
+    known = tuple(logs.FORMATS.values())
+    bad = [n for n in names if n not in known]
+    if bad or not names or len(set(names)) != len(names):
+        raise InvalidParameterError(
+            f"--log-format must be distinct names of {','.join(known)}, got {args.log_format!r}"
+        )
+    if args.log is None:
+        return ()
+    for fmt in names:
+        logs.require(fmt, "--log")
+    return names
+
+
+def _write_logs(
+    results: dict[str, ComparisonResult], folder: Path, formats: tuple[str, ...]
+) -> list[Path]:
+    """Every run's log: ``folder/<run>.<ext>`` per format, in ``folder/<controller>/`` when
+    there are several controllers."""
+    written = []
+    ext = {fmt: e for e, fmt in logs.FORMATS.items()}
+    for name, result in results.items():
+        where = folder if len(results) == 1 else folder / name
+        for kind, run in result.runs.items():
+            for fmt in formats:
+                written.append(logs.write(run.result, where / f"{kind}{ext[fmt]}", format=fmt))
+    return written
+
+
+def format_controller_tables(results: dict[str, ComparisonResult]) -> str:
+    """:func:`format_tables` for several controllers side by side: one row per coordinate and
+    controller (the paper's hardware values on a row of their own), one column per profile."""
+    names = list(results)
+    kinds = list(results[names[0]].runs)
+    header = [LABELS[k] for k in kinds]
+    blocks = []
+    for key, title in (
+        ("overshoot_pct", "Table 2. Overshoot Mp (%) per controller"),
+        ("rmse", "Table 3. RMSE (m, m, rad) per controller"),
+    ):
+        tables = {n: results[n].table(key) for n in names}
+        rows = []
+        for a in AXES:
+            label = f"{key.split('_')[0]}({a})"
+            for n in names:
+                rows.append((f"{label} {n}", [_fmt(tables[n][k][a]) for k in kinds]))
+            paper = [PAPER_TABLES[key].get(k, {}).get(a) for k in kinds]
+            if any(v is not None for v in paper):
+                rows.append((f"{label} [paper, hardware]", [_fmt(v or math.nan) for v in paper]))
+        blocks.append(_table(title, rows, header))
+    rows = []
+    for key in _EXTRA_KEYS:
+        tables = {n: results[n].table(key) for n in names}
+        for i, a in enumerate(AXES):
+            unit = SUMMARY_UNITS[key][i]
+            for n in names:
+                cells = [_fmt(tables[n][k][a]) for k in kinds]
+                rows.append((f"{key}({a}) [{unit}] {n}", cells))
+    blocks.append(_table("Extra metrics per controller", rows, header))
+    return "\n\n".join(blocks)
 
 
 def _montecarlo(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     if args.out is not None or args.plot is not None:
         require_matplotlib("montecarlo --plot" if args.plot is not None else "montecarlo --out")
+    controllers = check_controllers(args.controller, "--controller")
+    dask = _dask_requested(args)
     cfg = load_config(args.config) if args.config else default_config()
     exp_kw = {k: getattr(args, k) for k in ("plant", "sensors") if getattr(args, k) is not None}
     cfg = dataclasses.replace(cfg, experiment=dataclasses.replace(cfg.experiment, **exp_kw))
@@ -368,54 +501,98 @@ def _montecarlo(args: argparse.Namespace) -> int:
         disturbance=tuple(args.disturbance),
         noise=tuple(args.noise),
     )
-    results = _in_worker(
-        run_monte_carlo,
-        cfg,
-        profiles=args.profiles,
-        show_progress=_show_progress(args),
-        trials=args.trials,
-        seed=args.seed,
-        threads=args.threads,
-        randomization=rnd,
-    )
-    summaries = {k: r.summary() for k, r in results.items()}
+    for name in controllers:
+        cfg.controller_for(name)  # the gains checked before any trial
+    options: dict[str, Any] = {
+        "profiles": args.profiles,
+        "show_progress": _show_progress(args),
+        "trials": args.trials,
+        "seed": args.seed,
+        "threads": args.threads,
+        "chunk": args.chunk,
+        "randomization": rnd,
+    }
+    per: dict[str, dict[str, Any]] = {}
+    if dask:  # in the main thread: Ctrl-C closes the cluster on its way out
+        with dask_session(None, args.scheduler, args.workers, "--scheduler/--workers") as client:
+            for name in controllers:
+                per[name] = run_monte_carlo(cfg, controller=name, client=client, **options)
+    else:
+        for name in controllers:
+            per[name] = _in_worker(run_monte_carlo, cfg, controller=name, **options)
+    summaries = {n: {k: r.summary() for k, r in res.items()} for n, res in per.items()}
     if not args.quiet:
-        kinds = list(results)
+        kinds = list(per[controllers[0]])
         rows = []
         for col in ("overshoot_pct", "rmse", "max_abs_error", "final_error", "peak_abs_tau"):
             for a in ("x", "y", "theta"):
-                cells = []
-                for k in kinds:
-                    st = summaries[k][f"{col}_{a}"]
-                    cells.append(f"{_fmt(st['mean'])} ({_fmt(st['p95'])})")
-                rows.append((f"{col}({a})", cells))
+                for n in controllers:
+                    cells = []
+                    for k in kinds:
+                        st = summaries[n][k][f"{col}_{a}"]
+                        cells.append(f"{_fmt(st['mean'])} ({_fmt(st['p95'])})")
+                    rows.append((f"{col}({a})" + ("" if len(controllers) == 1 else f" {n}"), cells))
         print()
+        who = "" if controllers == ("adrc",) else f", controllers {', '.join(controllers)}"
         print(
             _table(
-                f"Monte-Carlo, {args.trials} trials per profile, seed {args.seed}: "
+                f"Monte-Carlo, {args.trials} trials per profile, seed {args.seed}{who}: "
                 "mean (95th percentile)",
                 rows,
                 [LABELS[k] for k in kinds],
             )
         )
     if args.json is not None:
-        doc = {
+        doc: dict[str, Any] = {
             "schema": "mecanum-adrc/montecarlo/1",
             "trials": args.trials,
             "seed": args.seed,
             "randomization": dataclasses.asdict(rnd),
             "config": cfg.to_dict(),
-            "summary": summaries,
         }
+        if controllers == ("adrc",):
+            doc["summary"] = summaries["adrc"]
+        else:  # side by side
+            doc["schema"] = "mecanum-adrc/montecarlo-controllers/1"
+            doc["controllers"] = {
+                n: {"gains": cfg.baseline_gains(n), "summary": summaries[n]} for n in controllers
+            }
         _write(args.json, strict_dumps(doc))  # non-finite numbers as null
 
     def plot() -> list[Path]:
         targets = [] if args.out is None else [args.out / "montecarlo.png"]
         if args.plot is not None:
             targets.append(args.plot)
-        return [plot_monte_carlo(results, path) for path in targets]
+        if len(controllers) == 1:
+            results, labels = per[controllers[0]], None
+        else:  # one box per profile and controller, side by side
+            results = {f"{k}/{n}": r for n, res in per.items() for k, r in res.items()}
+            labels = {f"{k}/{n}": f"{LABELS[k]}\n{n}" for n, res in per.items() for k in res}
+        return [plot_monte_carlo(results, path, labels=labels) for path in targets]
 
     return _finish(args, t0, "figure", plot)
+
+
+def _backend_arguments(p: argparse.ArgumentParser) -> None:
+    """``--scheduler`` and ``--workers``: the Dask backends (``sweep``, ``montecarlo``)."""
+    p.add_argument("--scheduler", metavar="ADDRESS", help="address of a running Dask scheduler")
+    p.add_argument(
+        "--workers",
+        type=int,
+        metavar="N",
+        help="run on a Dask LocalCluster of N single-threaded worker processes",
+    )
+
+
+def _dask_requested(args: argparse.Namespace) -> bool:
+    """Whether ``--scheduler`` or ``--workers`` asks for Dask; both, or either with
+    ``--threads``, is an error naming the flag."""
+    if args.scheduler is not None and args.workers is not None:
+        raise InvalidParameterError("--workers: a local cluster, not with --scheduler")
+    dask = args.workers is not None or args.scheduler is not None
+    if dask and args.threads is not None:
+        raise InvalidParameterError("--threads: local threads, not with --workers/--scheduler")
+    return dask
 
 
 def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -430,13 +607,7 @@ def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     s.add_argument("design", type=Path, help="TOML design file")
     s.add_argument("--out", type=Path, help="Parquet file of the rows (resumable)")
     s.add_argument("--json", type=Path, help="write the per-point summary to this JSON file")
-    s.add_argument("--scheduler", metavar="ADDRESS", help="address of a running Dask scheduler")
-    s.add_argument(
-        "--workers",
-        type=int,
-        metavar="N",
-        help="run on a Dask LocalCluster of N single-threaded worker processes",
-    )
+    _backend_arguments(s)
     s.add_argument("--threads", type=int, metavar="N", help="local threads (default: one per core)")
     s.add_argument("--quiet", action="store_true", help="no table and no progress bar")
 
@@ -444,11 +615,7 @@ def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
 def _sweep(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     design = load_design(args.design)
-    if args.scheduler is not None and args.workers is not None:
-        raise InvalidParameterError("--workers: a local cluster, not with --scheduler")
-    dask = args.workers is not None or args.scheduler is not None
-    if dask and args.threads is not None:
-        raise InvalidParameterError("--threads: local threads, not with --workers/--scheduler")
+    dask = _dask_requested(args)
     result = sweep(
         design,
         out=args.out,

@@ -12,6 +12,10 @@ Schema (units in brackets)::
     [gains]       c1 [1/s], c2 [1/s^2], c3 [m/s^2], cutoff [rad/s], k1 [1/s^2], k2 [1/s]
                   (each a number or a list of 3)
     [controller]  dt [s], observer = "implicit" | "explicit", rejection = true | false
+    [baselines]   gains of the baseline controllers of ``--controller ladrc,pid`` (optional;
+                  left out: derived from [gains], the same closed-loop bandwidth; see
+                  :class:`BaselineConfig`): ladrc_controller_bandwidth [rad/s],
+                  ladrc_observer_bandwidth [rad/s], pid_bandwidth [rad/s], pid_filter_ratio [-]
     [experiment]  start, goal [m, m, rad], duration [s], settle [s],
                   plant = "wheeled" | "paper" | "mujoco" (needs mecanum-adrc[mujoco]),
                   sensors = "odometry_imu" | "tracker" | "odometry" | "ideal" (wheeled plant),
@@ -32,7 +36,7 @@ from pathlib import Path
 from typing import Any
 
 from . import _core, _validate
-from .exceptions import InvalidParameterError
+from .exceptions import InvalidParameterError, MecanumAdrcError
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -40,6 +44,8 @@ else:  # pragma: no cover - exercised on Python 3.10 only
     import tomli as tomllib
 
 __all__ = [
+    "BaselineConfig",
+    "CONTROLLERS",
     "Config",
     "ControllerConfig",
     "ExperimentConfig",
@@ -58,6 +64,10 @@ PLANTS: tuple[str, ...] = ("wheeled", "paper", "mujoco")
 #: Sensor sets of the wheeled plant ("ideal": the exact pose).
 SENSORS: tuple[str, ...] = ("odometry_imu", "tracker", "odometry", "ideal")
 
+#: Controllers ``compare`` and ``montecarlo`` run (``--controller``): the paper's ADRC, the
+#: linear ADRC and the PID baselines (:class:`mecanum_adrc.LinearAdrc`, :class:`mecanum_adrc.Pid`).
+CONTROLLERS: tuple[str, ...] = ("adrc", "ladrc", "pid")
+
 _ROBOT_KEYS = ("mass", "wheel_radius", "d1", "d2", "platform_inertia", "wheel_inertia", "friction")
 _GAIN_KEYS = ("c1", "c2", "c3", "cutoff", "k1", "k2")
 
@@ -69,6 +79,34 @@ class ControllerConfig:
     dt: float = 1e-3
     observer: str = "implicit"
     rejection: bool = True
+
+
+@dataclass(frozen=True)
+class BaselineConfig:
+    """Gains of the baseline controllers; each a number, 3 numbers (x, y, theta) or None.
+
+    None (the default) derives the gain from ``[gains]`` so that every controller has the
+    paper's ADRC's closed-loop bandwidth ``w_n = sqrt(K1)`` per axis (docs/experiment.md,
+    "Controllers side by side"):
+
+    Attributes
+    ----------
+    ladrc_controller_bandwidth : rad/s
+        w_c of the linear ADRC's law (kp = w_c^2, kd = 2 w_c); default ``sqrt(K1)``, the
+        ADRC's law itself when ``K2 = 2 sqrt(K1)`` (zeta = 1, the paper's gains).
+    ladrc_observer_bandwidth : rad/s
+        w_o of its extended state observer (triple pole); default the ADRC's disturbance-filter
+        cut-off, so that both disturbance estimates have the same bandwidth.
+    pid_bandwidth : rad/s
+        w of the PID's closed loop ``(s + w)^3``; default ``sqrt(K1)``.
+    pid_filter_ratio : -
+        N of the PID's derivative filter ``T_f = 1 / (N w)``; default the core's (10).
+    """
+
+    ladrc_controller_bandwidth: Any = None
+    ladrc_observer_bandwidth: Any = None
+    pid_bandwidth: Any = None
+    pid_filter_ratio: Any = None
 
 
 @dataclass(frozen=True)
@@ -133,6 +171,7 @@ class Config:
     gains: _core.Gains = field(default_factory=_core.Gains)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     experiment: ExperimentConfig = field(default_factory=ExperimentConfig)
+    baselines: BaselineConfig = field(default_factory=BaselineConfig)
 
     def make_controller(self) -> _core.Controller:
         """A :class:`~mecanum_adrc.Controller` with this configuration."""
@@ -141,15 +180,56 @@ class Config:
             self.robot, self.gains, c.dt, observer=c.observer, rejection=c.rejection
         )
 
+    def baseline_gains(self, kind: str) -> dict[str, Any]:
+        """The gains of controller ``kind`` (one of :data:`CONTROLLERS`) as plain data: the
+        ADRC's ``[gains]``, or the baseline's bandwidths (rad/s; per axis) from ``[baselines]``
+        or derived (:class:`BaselineConfig`)."""
+        kind = _validate.option(kind, "controller", CONTROLLERS)
+        g, b = self.gains, self.baselines
+        if kind == "adrc":
+            return {k: _plain(getattr(g, k)) for k in _GAIN_KEYS}
+        wn = [math.sqrt(float(k)) for k in g.k1]  # the ADRC's closed-loop bandwidth (rad/s)
+
+        def given(value: Any, default: Any) -> Any:
+            return default if value is None else _plain(value)
+
+        if kind == "ladrc":
+            return {
+                "controller_bandwidth": given(b.ladrc_controller_bandwidth, wn),
+                "observer_bandwidth": given(b.ladrc_observer_bandwidth, _plain(g.cutoff)),
+            }
+        pid: dict[str, Any] = {"bandwidth": given(b.pid_bandwidth, wn)}
+        if b.pid_filter_ratio is not None:  # else the core's default
+            pid["filter_ratio"] = _plain(b.pid_filter_ratio)
+        return pid
+
+    def controller_for(self, kind: str) -> _core.Controller | _core.LinearAdrc | _core.Pid:
+        """The controller ``kind`` ("adrc": :meth:`make_controller`; "ladrc", "pid": the
+        baselines with :meth:`baseline_gains`), with this robot and period."""
+        gains = self.baseline_gains(kind)
+        dt = self.controller.dt
+        if kind == "adrc":
+            return self.make_controller()
+        if kind == "ladrc":
+            return _core.LinearAdrc(self.robot, dt=dt, **gains)
+        return _core.Pid(self.robot, dt=dt, **gains)
+
     def to_dict(self) -> dict[str, Any]:
-        """Plain data (floats, lists, strings), the TOML document's content."""
+        """Plain data (floats, lists, strings), the TOML document's content; ``baselines`` only
+        with the gains that are set (none by default: they are derived)."""
         r, g = self.robot, self.gains
-        return {
+        out = {
             "robot": {k: _plain(getattr(r, k)) for k in _ROBOT_KEYS},
             "gains": {k: _plain(getattr(g, k)) for k in _GAIN_KEYS},
             "controller": dataclasses.asdict(self.controller),
             "experiment": {k: _plain(v) for k, v in dataclasses.asdict(self.experiment).items()},
         }
+        set_ = {
+            k: _plain(v) for k, v in dataclasses.asdict(self.baselines).items() if v is not None
+        }
+        if set_:
+            out["baselines"] = set_
+        return out
 
 
 def _plain(v: Any) -> Any:
@@ -278,10 +358,10 @@ def from_dict(data: Mapping[str, Any]) -> Config:
         Unknown sections or keys, or invalid values (the message names them).
     """
     _validate.instance(data, "data", Mapping, "a mapping of sections (parsed TOML)")
-    unknown = sorted(set(data) - {"robot", "gains", "controller", "experiment"})
+    unknown = sorted(set(data) - {"robot", "gains", "controller", "experiment", "baselines"})
     if unknown:
         raise InvalidParameterError(
-            f"unknown sections {unknown}; known: robot, gains, controller, experiment"
+            f"unknown sections {unknown}; known: robot, gains, controller, experiment, baselines"
         )
     robot = _core.Robot(**_section(data, "robot", _ROBOT_KEYS))
     gains = _core.Gains(**_section(data, "gains", _GAIN_KEYS))
@@ -289,8 +369,18 @@ def from_dict(data: Mapping[str, Any]) -> Config:
     controller = dataclasses.replace(ControllerConfig(), **ctrl_sec)
     exp_keys = tuple(f.name for f in dataclasses.fields(ExperimentConfig))
     experiment = _experiment(_section(data, "experiment", exp_keys))
-    cfg = Config(robot=robot, gains=gains, controller=controller, experiment=experiment)
+    base_keys = tuple(f.name for f in dataclasses.fields(BaselineConfig))
+    baselines = BaselineConfig(**_section(data, "baselines", base_keys))
+    cfg = Config(
+        robot=robot, gains=gains, controller=controller, experiment=experiment, baselines=baselines
+    )
     cfg.make_controller()  # validates dt, observer and the cut-offs against Nyquist
+    if "baselines" in data:  # the gains given: checked now, the message naming the section
+        for kind in ("ladrc", "pid"):
+            try:
+                cfg.controller_for(kind)
+            except MecanumAdrcError as exc:
+                raise type(exc)(f"[baselines] ({kind}): {exc}") from None
     return cfg
 
 

@@ -21,7 +21,8 @@ import numpy as np
 
 from . import _validate, metrics
 from ._build import make_plant, make_profile, make_reference
-from .config import Config, _finite_or_null, default_config, validate_experiment
+from .config import CONTROLLERS, Config, _finite_or_null, default_config, validate_experiment
+from .exceptions import InvalidParameterError
 from .labels import AXES, LABELS
 from .simulation import SimulationResult, simulate
 
@@ -31,12 +32,17 @@ __all__ = [
     "ComparisonResult",
     "ProfileRun",
     "JSON_SCHEMA",
+    "CONTROLLERS_SCHEMA",
+    "controllers_json",
     "make_plant",
     "make_profile",
     "run_comparison",
+    "run_controllers",
 ]
 
 JSON_SCHEMA = "mecanum-adrc/compare/1"
+#: The document of several controllers side by side (:func:`controllers_json`).
+CONTROLLERS_SCHEMA = "mecanum-adrc/compare-controllers/1"
 
 #: The paper's hardware results (Tables 2 and 3): Mp in %, RMSE in m, m, rad.
 PAPER_TABLES: dict[str, dict[str, dict[str, float]]] = {
@@ -66,10 +72,12 @@ class ProfileRun:
 
 @dataclass(frozen=True)
 class ComparisonResult:
-    """All runs of :func:`run_comparison`, in profile order."""
+    """All runs of :func:`run_comparison`, in profile order, of one controller (one of
+    :data:`~mecanum_adrc.config.CONTROLLERS`)."""
 
     config: Config
     runs: dict[str, ProfileRun]
+    controller: str = "adrc"
 
     def table(self, key: str) -> dict[str, dict[str, float]]:
         """``{profile: {axis: value}}`` for one metric key of :data:`metrics.SUMMARY_KEYS`."""
@@ -80,19 +88,22 @@ class ComparisonResult:
 
     def to_json(self) -> dict[str, Any]:
         """The numbers in the documented schema (docs/experiment.md); NaN and inf become null."""
-
-        def clean(x: float) -> float | None:
-            return None if not math.isfinite(x) else x
-
         out: dict[str, Any] = {
             "schema": JSON_SCHEMA,
             "config": _finite_or_null(self.config.to_dict()),
-            "units": {k: dict(zip(AXES, u, strict=True)) for k, u in metrics.SUMMARY_UNITS.items()},
-            "profiles": {},
+            "units": _units(),
+            "profiles": self._profiles_json(),
             "paper": PAPER_TABLES,
         }
+        return out
+
+    def _profiles_json(self) -> dict[str, Any]:
+        def clean(x: float) -> float | None:
+            return None if not math.isfinite(x) else x
+
+        out: dict[str, Any] = {}
         for kind, run in self.runs.items():
-            out["profiles"][kind] = {
+            out[kind] = {
                 "label": LABELS[kind],
                 "duration": run.duration,
                 "metrics": {
@@ -106,6 +117,31 @@ class ComparisonResult:
     def dumps(self) -> str:
         """:meth:`to_json` as a JSON string."""
         return json.dumps(self.to_json(), indent=2, allow_nan=False)
+
+
+def _units() -> dict[str, dict[str, str]]:
+    return {k: dict(zip(AXES, u, strict=True)) for k, u in metrics.SUMMARY_UNITS.items()}
+
+
+def controllers_json(results: dict[str, ComparisonResult]) -> dict[str, Any]:
+    """Several controllers' comparisons side by side (schema :data:`CONTROLLERS_SCHEMA`):
+    ``config``, ``units``, ``paper`` as in :meth:`ComparisonResult.to_json`, and
+    ``controllers``: per controller its ``gains`` (:meth:`Config.baseline_gains`) and its
+    ``profiles``, each exactly the ``profiles`` of that controller's single document."""
+    first = next(iter(results.values()))
+    return {
+        "schema": CONTROLLERS_SCHEMA,
+        "config": _finite_or_null(first.config.to_dict()),
+        "units": _units(),
+        "controllers": {
+            name: {
+                "gains": _finite_or_null(r.config.baseline_gains(name)),
+                "profiles": r._profiles_json(),
+            }
+            for name, r in results.items()
+        },
+        "paper": PAPER_TABLES,
+    }
 
 
 def _wheel_extra(res: SimulationResult) -> dict[str, float]:
@@ -138,13 +174,19 @@ def _check_memory(cfg: Config, copies: int) -> None:
     _validate.grid_points(span, cfg.controller.dt, RUN_ARRAYS * runs, "dt, duration and settle")
 
 
-def run_comparison(config: Config | None = None, **plant_options: Any) -> ComparisonResult:
+def run_comparison(
+    config: Config | None = None, *, controller: str = "adrc", **plant_options: Any
+) -> ComparisonResult:
     """Run every profile of ``config.experiment`` in closed loop and compute the metrics.
 
     Parameters
     ----------
     config : Config, optional
         Robot, gains, controller options and the experiment (default: the embedded one).
+    controller : str
+        "adrc" (the paper's, default), "ladrc" or "pid" (:data:`CONTROLLERS`), with the gains
+        of :meth:`Config.baseline_gains`; the observer and rejection options apply to "adrc"
+        only, actuator shaping too (refused with a baseline).
     **plant_options
         Extra keyword arguments of the plant (e.g. ``disturbance=``, ``mass_error=``).
 
@@ -170,8 +212,14 @@ def run_comparison(config: Config | None = None, **plant_options: Any) -> Compar
     _validate.instance(cfg, "config", Config, "a Config")
     exp = cfg.experiment
     validate_experiment(exp)
-    controllers = {"": cfg.make_controller()}
+    _validate.option(controller, "controller", CONTROLLERS)
+    controllers = {"": cfg.controller_for(controller)}
     if exp.shaped:
+        if controller != "adrc":
+            raise InvalidParameterError(
+                f"controller: actuator shaping (shaping_rate, shaping_jerk) is the ADRC's "
+                f"only, not {controller!r}'s"
+            )
         shaped = cfg.make_controller()
         shaped.set_shaping(exp.shaping_rate, exp.shaping_jerk)
         controllers["_shaped"] = shaped
@@ -179,13 +227,11 @@ def run_comparison(config: Config | None = None, **plant_options: Any) -> Compar
     plant = make_plant(exp.plant, cfg, **plant_options)
     scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
     runs: dict[str, ProfileRun] = {}
-    for suffix, controller in controllers.items():
+    for suffix, ctrl in controllers.items():
         for kind in exp.profiles:
             prof, ref = make_reference(kind, cfg)
             pos, vel, acc = ref.position, ref.velocity, ref.acceleration
-            res = simulate(
-                controller, plant, pos, vel, acc, q0=exp.start, anti_windup=exp.anti_windup
-            )
+            res = simulate(ctrl, plant, pos, vel, acc, q0=exp.start, anti_windup=exp.anti_windup)
             effort: dict[str, Any] = {"tau": res.tau, "qdot": res.velocity}
             summ = metrics.summary(
                 res.time, res.pose, res.pos_ref, exp.start, exp.goal, **effort, scale=scale
@@ -193,4 +239,31 @@ def run_comparison(config: Config | None = None, **plant_options: Any) -> Compar
             runs[kind + suffix] = ProfileRun(
                 kind + suffix, prof.duration, res, summ, _wheel_extra(res)
             )
-    return ComparisonResult(cfg, runs)
+    return ComparisonResult(cfg, runs, controller)
+
+
+def run_controllers(
+    config: Config | None = None, controllers: tuple[str, ...] = ("adrc",), **plant_options: Any
+) -> dict[str, ComparisonResult]:
+    """:func:`run_comparison` for each of ``controllers`` (names of :data:`CONTROLLERS`, in
+    order, no repeats), on the same configuration and plant; every controller is built first,
+    so a bad name or gain fails before any run."""
+    cfg = default_config() if config is None else config
+    _validate.instance(cfg, "config", Config, "a Config")
+    names = check_controllers(controllers)
+    for name in names:
+        cfg.controller_for(name)
+    return {name: run_comparison(cfg, controller=name, **plant_options) for name in names}
+
+
+def check_controllers(controllers: Any, name: str = "controllers") -> tuple[str, ...]:
+    """``controllers`` as a tuple of names of :data:`CONTROLLERS`: non-empty, no repeats; an
+    error naming ``name`` otherwise."""
+    _validate.instance(controllers, name, (list, tuple), "a sequence of controller names")
+    names = tuple(controllers)
+    bad = [c for c in names if c not in CONTROLLERS]
+    if bad or not names or len(set(names)) != len(names):
+        raise _validate.value_error(
+            name, f"distinct names of {', '.join(CONTROLLERS)}", ",".join(map(str, names))
+        )
+    return names

@@ -18,6 +18,7 @@ does not have (None) are left out.
 from __future__ import annotations
 
 import csv
+import importlib
 import json
 import math
 import os
@@ -29,10 +30,12 @@ import numpy as np
 from . import _core, _validate
 from .exceptions import InvalidParameterError
 
-__all__ = ["FORMATS", "columns", "read_csv", "read_mcap", "write"]
+__all__ = ["FORMATS", "columns", "format_of", "read_csv", "read_mcap", "require", "write"]
 
 #: File formats by extension.
 FORMATS: dict[str, str] = {".parquet": "parquet", ".csv": "csv", ".mcap": "mcap"}
+#: The module each format imports (None: the standard library only).
+_NEEDS: dict[str, str | None] = {"parquet": "pyarrow.parquet", "csv": None, "mcap": "mcap.writer"}
 
 _WHEELS = ("front_left", "front_right", "rear_left", "rear_right")
 _AXES = ("x", "y", "theta")
@@ -69,6 +72,38 @@ def columns(result: Any) -> dict[str, np.ndarray]:
     return out
 
 
+def format_of(path: str | os.PathLike[str], format: str | None = None, name: str = "path") -> str:
+    """The log format of ``path``: ``format`` if given (checked), else by extension
+    (:data:`FORMATS`); an :class:`InvalidParameterError` naming ``name`` otherwise."""
+    _validate.instance(path, name, (str, os.PathLike), "a str or os.PathLike")
+    if format is not None:
+        return _validate.option(format, "format", tuple(FORMATS.values()))
+    suffix = Path(path).suffix.lower()
+    fmt = FORMATS.get(suffix)
+    if fmt is None:
+        raise InvalidParameterError(
+            f"{name}: unknown log format {suffix!r}; known: {', '.join(FORMATS)}"
+        )
+    return fmt
+
+
+def require(fmt: str, what: str = "path") -> None:
+    """Raise :class:`InvalidParameterError` (one line naming ``what`` and the ``logs`` extra)
+    unless the package format ``fmt`` needs (pyarrow for Parquet, mcap for MCAP) imports; for
+    checking before a run instead of after it."""
+    module = _NEEDS[_validate.option(fmt, "format", tuple(_NEEDS))]
+    if module is None:
+        return
+    try:
+        importlib.import_module(module)
+    except ImportError:
+        package = module.split(".")[0]
+        raise InvalidParameterError(
+            f"{what}: {fmt} logs need {package}, which is not installed: "
+            "pip install 'mecanum-adrc[logs]'"
+        ) from None
+
+
 def write(result: Any, path: str | os.PathLike[str], *, format: str | None = None) -> Path:
     """Write the run log of ``result`` to ``path``; the format by extension (``.parquet``,
     ``.csv``, ``.mcap``) unless ``format`` is given.
@@ -85,16 +120,9 @@ def write(result: Any, path: str | os.PathLike[str], *, format: str | None = Non
     InvalidTypeError
         ``result`` is not a :class:`~mecanum_adrc.SimulationResult`.
     """
-    _validate.instance(path, "path", (str, os.PathLike), "a str or os.PathLike")
+    fmt = format_of(path, format)
+    require(fmt)
     p = Path(path)
-    if format is None:
-        fmt = FORMATS.get(p.suffix.lower())
-        if fmt is None:
-            raise InvalidParameterError(
-                f"path: unknown log format {p.suffix!r}; known: {', '.join(FORMATS)}"
-            )
-    else:
-        fmt = _validate.option(format, "format", tuple(FORMATS.values()))
     cols = columns(result)
     p.parent.mkdir(parents=True, exist_ok=True)
     if fmt == "parquet":
@@ -107,13 +135,9 @@ def write(result: Any, path: str | os.PathLike[str], *, format: str | None = Non
 
 
 def _write_parquet(cols: dict[str, np.ndarray], path: Path) -> None:
-    try:
-        import pyarrow  # type: ignore[import-untyped]
-        import pyarrow.parquet  # type: ignore[import-untyped]
-    except ImportError:  # pragma: no cover - depends on the environment
-        raise InvalidParameterError(
-            "path: Parquet logs need pyarrow (pip install 'mecanum-adrc[logs]')"
-        ) from None
+    import pyarrow  # type: ignore[import-untyped]  # present: checked by require
+    import pyarrow.parquet  # type: ignore[import-untyped]
+
     table = pyarrow.table({k: np.ascontiguousarray(v) for k, v in cols.items()})
     meta = {
         b"mecanum_adrc.version": _core.__version__.encode(),
@@ -158,12 +182,8 @@ def _json_value(x: Any) -> Any:
 
 
 def _write_mcap(signals: dict[str, np.ndarray], path: Path) -> None:
-    try:
-        from mcap.writer import Writer
-    except ImportError:  # pragma: no cover - depends on the environment
-        raise InvalidParameterError(
-            "path: MCAP logs need mcap (pip install 'mecanum-adrc[logs]')"
-        ) from None
+    from mcap.writer import Writer  # present: checked by require
+
     time = signals["time"].tolist()
     stamps = [int(round(t * 1e9)) for t in time]
     with open(path, "wb") as f:

@@ -7,16 +7,20 @@ constant external disturbance (uniform per axis) and the measurement-noise strea
 closed loop on the Rust side (rayon threads, GIL released) and keeps only its metrics. On the
 wheeled plant the motor constants vary too, the sensors draw their own seeded noise, and there is
 no external disturbance input. Trial ``i``
-depends on ``(seed, i)`` alone, so the results are bit-identical whatever the thread count or the
-chunking used for the progress bar.
+depends on ``(seed, i)`` alone, so the results are bit-identical whatever the thread count, the
+chunking used for the progress bar, or the backend: local threads (default) or Dask worker
+processes (``client=``, ``scheduler=`` or ``workers=``; the trials split into chunks by trial
+index, each chunk one call into Rust on a worker; docs/scale.md).
 """
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
 import sys
-from collections.abc import Callable, Sequence
+import uuid
+from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any
@@ -25,7 +29,9 @@ import numpy as np
 
 from . import _core, _validate, metrics
 from ._build import make_plant, make_reference
-from .config import PROFILE_ORDER, Config, default_config, validate_experiment
+from ._dask import run_tasks, session
+from .config import CONTROLLERS, PROFILE_ORDER, Config, default_config, validate_experiment
+from .exceptions import InvalidParameterError
 from .labels import AXES
 from .simulation import simulate
 
@@ -94,13 +100,15 @@ class Randomization:
 class MonteCarloResult:
     """Per-trial metrics of one profile: arrays of shape (trials, 3) (x, y, theta), or
     (trials,) for the wheel metrics (zero on plants without wheels); ``plant`` is the plant
-    model the trials ran on ("paper" or "wheeled")."""
+    model the trials ran on ("paper", "wheeled" or "mujoco"), ``controller`` the controller
+    (:data:`~mecanum_adrc.config.CONTROLLERS`)."""
 
     profile: str
     seed: int
     randomization: Randomization
     metrics: dict[str, np.ndarray] = field(repr=False)
     plant: str = ""
+    controller: str = "adrc"
 
     @property
     def trials(self) -> int:
@@ -157,12 +165,17 @@ def monte_carlo(
     config: Config | None = None,
     *,
     profile: str = "cubic",
+    controller: str = "adrc",
     trials: int = 1000,
     seed: int = 0,
     threads: int | None = None,
     randomization: Randomization | None = None,
     chunk: int | None = None,
     progress: Callable[[int, int], None] | None = None,
+    client: Any = None,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    retries: int = 3,
 ) -> MonteCarloResult:
     """Run ``trials`` randomized closed-loop trials of one profile of the experiment's move.
 
@@ -172,25 +185,44 @@ def monte_carlo(
         Nominal robot, gains, controller options and the move (default: the embedded one).
     profile : str
         One of ``mecanum_adrc.config.PROFILE_ORDER``.
+    controller : str
+        "adrc" (default), "ladrc" or "pid" (:data:`~mecanum_adrc.config.CONTROLLERS`), with the
+        gains of :meth:`Config.baseline_gains`.
     trials : int
         Number of trials (>= 1).
     seed : int
         Seed of the run (>= 0); trial ``i`` is seeded from ``(seed, i)``.
     threads : int, optional
-        Worker threads (default: one per core); worker processes for a plant written in
-        Python (``plant = "mujoco"``). The results do not depend on it.
+        Local backend: worker threads (default: one per core); worker processes for a plant
+        written in Python (``plant = "mujoco"``). The results do not depend on it.
     randomization : Randomization, optional
         What varies; default :class:`Randomization()`.
     chunk : int, optional
-        Trials per call into Rust (for ``progress``); default: all at once without ``progress``,
-        about 2 % of the trials with it. The results do not depend on it.
+        Trials per call into Rust (per task on Dask). Default: local, all at once without
+        ``progress``, about 2 % of the trials with it; Dask, four tasks per worker thread. The
+        results do not depend on it.
     progress : callable, optional
         Called as ``progress(0, trials)`` when the trials start, then as ``progress(done,
         trials)`` after each chunk.
+    client : distributed.Client, optional
+        Run the chunks as tasks on this Dask client (the ``dask`` extra).
+    scheduler : str, optional
+        Or on the Dask scheduler at this address (``"tcp://host:8786"``), connected for the call.
+    workers : int, optional
+        Or on a ``LocalCluster`` of this many single-threaded worker processes started and
+        closed by the call. At most one of ``client``, ``scheduler``, ``workers``.
+    retries : int
+        Dask: times a chunk is retried after a worker failure (default 3).
 
     Returns
     -------
     MonteCarloResult
+
+    Raises
+    ------
+    InvalidParameterError
+        A bad argument, ``threads`` with a Dask backend, more than one of ``client``,
+        ``scheduler``, ``workers``, an unreachable scheduler (after 3 s): before any trial.
     """
     if config is not None:
         _validate.instance(config, "config", Config, "a Config")
@@ -198,46 +230,163 @@ def monte_carlo(
     exp = cfg.experiment
     validate_experiment(exp)
     _validate.option(profile, "profile", PROFILE_ORDER)
+    _validate.option(controller, "controller", CONTROLLERS)
     trials = _validate.count(trials, "trials", 1)
     seed = _validate.count(seed, "seed")
     if threads is not None:
         threads = _validate.count(threads, "threads", 1)
     if chunk is not None:
         chunk = _validate.count(chunk, "chunk", 1)
+    retries = _validate.count(retries, "retries")
+    dask = _dask_backend(client, scheduler, workers, threads)
     if randomization is None:
         rnd = Randomization()
     else:
         rnd = _validate.instance(randomization, "randomization", Randomization, "a Randomization")
     if progress is not None:
         _validate.function(progress, "progress", "callable as progress(done, trials)")
+    cfg.controller_for(controller)  # its gains checked before any trial
+    if dask:
+        with session(client, scheduler, workers, "client/scheduler/workers") as c:
+            return _dask_monte_carlo(
+                c, cfg, profile, controller, trials, seed, rnd, chunk, progress, retries
+            )
     if exp.plant in PYTHON_PLANTS:
-        return _python_monte_carlo(cfg, profile, trials, seed, threads, rnd, progress)
-    _, ref = make_reference(profile, cfg)
-    controller = cfg.make_controller()
-    plant = make_plant(exp.plant, cfg)
-    scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
+        return _python_monte_carlo(cfg, profile, controller, trials, seed, threads, rnd, progress)
     if chunk is None:
         chunk = trials if progress is None else max(1, math.ceil(trials / 50))
-    pos, vel, acc = ref.position, ref.velocity, ref.acceleration
-    move: dict[str, Any] = {"start": exp.start, "goal": exp.goal, "held_scale": scale}
-    widths = dataclasses.asdict(rnd)  # mass, inertia, friction, motor, disturbance, noise
-    for name in ("disturbance", "noise"):  # read here, as plain tuples (the core checks values)
-        widths[name] = tuple(_validate.vector(getattr(rnd, name), name, 3, finite=False))
     parts: list[dict[str, np.ndarray]] = []
     done = 0
     if progress is not None:
         progress(0, trials)  # the run has started
     while done < trials:
         n = min(chunk, trials - done)
-        run: dict[str, Any] = {"trials": n, "seed": seed, "first": done, "threads": threads}
         parts.append(
-            _core.monte_carlo_trials(controller, plant, pos, vel, acc, **move, **run, **widths)
+            rust_trials(
+                cfg,
+                profile,
+                rnd,
+                controller=controller,
+                seed=seed,
+                first=done,
+                trials=n,
+                threads=threads,
+            )
         )
         done += n
         if progress is not None:
             progress(done, trials)
     merged = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
-    return MonteCarloResult(profile, seed, rnd, merged, plant=exp.plant)
+    return MonteCarloResult(profile, seed, rnd, merged, plant=exp.plant, controller=controller)
+
+
+def _dask_backend(client: Any, scheduler: Any, workers: Any, threads: int | None) -> bool:
+    """Whether a Dask backend is asked for (one of client, scheduler, workers), checked."""
+    given = [
+        n
+        for n, v in (("client", client), ("scheduler", scheduler), ("workers", workers))
+        if v is not None
+    ]
+    if len(given) > 1:
+        raise InvalidParameterError(f"{'/'.join(given)}: give one Dask backend, not several")
+    if given and threads is not None:
+        raise InvalidParameterError(f"threads: local threads, not with {given[0]} (Dask)")
+    if workers is not None:
+        _validate.count(workers, "workers", 1)
+    return bool(given)
+
+
+def rust_trials(
+    cfg: Config,
+    profile: str,
+    rnd: Randomization,
+    *,
+    controller: str = "adrc",
+    seed: int,
+    first: int,
+    trials: int,
+    threads: int | None,
+) -> dict[str, np.ndarray]:
+    """Trials ``first .. first + trials`` of one profile on a core plant: one call into Rust
+    (``_core.monte_carlo_trials``, GIL released, ``threads`` rayon threads); the per-trial
+    metric arrays (``rmse`` ... ``failed``)."""
+    exp = cfg.experiment
+    _, ref = make_reference(profile, cfg)
+    scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
+    move: dict[str, Any] = {"start": exp.start, "goal": exp.goal, "held_scale": scale}
+    widths = dataclasses.asdict(rnd)  # mass, inertia, friction, motor, disturbance, noise
+    for name in ("disturbance", "noise"):  # read here, as plain tuples (the core checks values)
+        widths[name] = tuple(_validate.vector(getattr(rnd, name), name, 3, finite=False))
+    run: dict[str, Any] = {"trials": trials, "seed": seed, "first": first, "threads": threads}
+    return _core.monte_carlo_trials(  # type: ignore[no-any-return]
+        cfg.controller_for(controller),
+        make_plant(exp.plant, cfg),
+        ref.position,
+        ref.velocity,
+        ref.acceleration,
+        **move,
+        **run,
+        **widths,
+    )
+
+
+def run_trials(task: Mapping[str, Any]) -> dict[str, np.ndarray]:
+    """One chunk of a Dask Monte-Carlo run, on a worker: trials ``first .. first + trials``
+    of ``task`` (config, profile, controller, randomization, seed, first, trials) in one Rust
+    thread, or one after another in this process for a Python plant."""
+    cfg, rnd = task["config"], task["randomization"]
+    profile, controller, seed = task["profile"], task["controller"], task["seed"]
+    first, n = task["first"], task["trials"]
+    if cfg.experiment.plant in PYTHON_PLANTS:
+        rows = [
+            _python_trial(cfg, profile, controller, seed, i, rnd) for i in range(first, first + n)
+        ]
+        return {k: np.stack([r[k] for r in rows]) for k in rows[0]}
+    return rust_trials(
+        cfg, profile, rnd, controller=controller, seed=seed, first=first, trials=n, threads=1
+    )
+
+
+def _dask_monte_carlo(
+    client: Any,
+    cfg: Config,
+    profile: str,
+    controller: str,
+    trials: int,
+    seed: int,
+    rnd: Randomization,
+    chunk: int | None,
+    progress: Callable[[int, int], None] | None,
+    retries: int,
+) -> MonteCarloResult:
+    """:func:`monte_carlo` on a Dask client: chunks by trial index, results merged in order."""
+    if chunk is None:
+        slots = max(1, sum(client.nthreads().values()))
+        chunk = max(1, math.ceil(trials / (4 * slots)))
+    firsts = list(range(0, trials, chunk))
+    base = {"config": cfg, "profile": profile, "controller": controller, "randomization": rnd}
+    tasks: dict[int, dict[str, Any]] = {
+        cid: {**base, "seed": seed, "first": f, "trials": min(chunk, trials - f)}
+        for cid, f in enumerate(firsts)
+    }
+    parts: dict[int, dict[str, np.ndarray]] = {}
+    done = 0
+    if progress is not None:
+        progress(0, trials)
+
+    def finished(cid: int, cols: dict[str, np.ndarray]) -> None:
+        nonlocal done
+        parts[cid] = cols
+        done += tasks[cid]["trials"]
+        if progress is not None:
+            progress(done, trials)
+
+    key = f"montecarlo-{profile}-{controller}-{uuid.uuid4().hex[:8]}"
+    run_tasks(client, run_trials, tasks, finished, retries, key)
+    ordered = [parts[cid] for cid in range(len(firsts))]
+    merged = {k: np.concatenate([p[k] for p in ordered]) for k in ordered[0]}
+    plant = cfg.experiment.plant
+    return MonteCarloResult(profile, seed, rnd, merged, plant=plant, controller=controller)
 
 
 #: Plants written in Python: their trials run in worker processes (:func:`_python_monte_carlo`).
@@ -245,7 +394,7 @@ PYTHON_PLANTS = ("mujoco",)
 
 
 def _python_trial(
-    cfg: Config, profile: str, seed: int, index: int, rnd: Randomization
+    cfg: Config, profile: str, controller: str, seed: int, index: int, rnd: Randomization
 ) -> dict[str, np.ndarray]:
     """Trial ``index`` of a Python-plant run: its draws come from ``SeedSequence((seed,
     index))`` alone (mass, yaw inertia, floor friction, torque limit, sensor-noise seed), so the
@@ -265,7 +414,7 @@ def _python_trial(
     )
     prof, ref = make_reference(profile, cfg)
     res = simulate(
-        cfg.make_controller(),
+        cfg.controller_for(controller),
         plant,
         ref.position,
         ref.velocity,
@@ -290,6 +439,7 @@ def _python_trial(
 def _python_monte_carlo(
     cfg: Config,
     profile: str,
+    controller: str,
     trials: int,
     seed: int,
     workers: int | None,
@@ -302,7 +452,7 @@ def _python_monte_carlo(
     disturbance and the noise widths of ``rnd`` are not used (the plant's sensor model draws
     the noise; no force input); ``peak_voltage`` is zero (torque-driven motors), as on the
     plants without wheels."""
-    args = [(cfg, profile, seed, i, rnd) for i in range(trials)]
+    args = [(cfg, profile, controller, seed, i, rnd) for i in range(trials)]
     rows: list[dict[str, np.ndarray]] = []
     if workers == 1:
         for a in args:
@@ -317,7 +467,8 @@ def _python_monte_carlo(
                 if progress is not None:
                     progress(len(rows), trials)
     merged = {k: np.stack([r[k] for r in rows]) for k in rows[0]}
-    return MonteCarloResult(profile, seed, rnd, merged)
+    plant = cfg.experiment.plant
+    return MonteCarloResult(profile, seed, rnd, merged, plant=plant, controller=controller)
 
 
 def progress_bar(
@@ -365,13 +516,24 @@ def run_monte_carlo(
     *,
     profiles: Sequence[str] | None = None,
     show_progress: bool = False,
+    client: Any = None,
+    scheduler: str | None = None,
+    workers: int | None = None,
     **options: Any,
 ) -> dict[str, MonteCarloResult]:
-    """:func:`monte_carlo` for several profiles (default: the experiment's), same seed each."""
+    """:func:`monte_carlo` for several profiles (default: the experiment's), same seed each;
+    with ``scheduler`` or ``workers`` one Dask client (or local cluster) serves them all."""
     cfg = default_config() if config is None else config
     kinds = tuple(cfg.experiment.profiles if profiles is None else profiles)
+    dask = _dask_backend(client, scheduler, workers, options.get("threads"))
+    ctx = (
+        session(client, scheduler, workers, "client/scheduler/workers")
+        if dask
+        else contextlib.nullcontext()
+    )
     out = {}
-    for kind in kinds:
-        bar = progress_bar(kind) if show_progress else None
-        out[kind] = monte_carlo(cfg, profile=kind, progress=bar, **options)
+    with ctx as c:
+        for kind in kinds:
+            bar = progress_bar(kind) if show_progress else None
+            out[kind] = monte_carlo(cfg, profile=kind, progress=bar, client=c, **options)
     return out

@@ -31,6 +31,7 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = [
     "FORMATS",
     "comparison_figures",
+    "controllers_figure",
     "disturbance_figure",
     "error_figure",
     "failed_trials",
@@ -38,6 +39,7 @@ __all__ = [
     "overview_figure",
     "path_figure",
     "plot_comparison",
+    "plot_controllers",
     "plot_error_history",
     "plot_monte_carlo",
     "plot_response",
@@ -328,6 +330,57 @@ def plot_comparison(
 
 
 # --------------------------------------------------------------------------------------------
+# Several controllers
+# --------------------------------------------------------------------------------------------
+
+
+def controllers_figure(results: Mapping[str, ComparisonResult], kind: str | None = None) -> Figure:
+    """The controllers overlaid on one profile's run (default the S-curve, else the last
+    profile): tracking error (left) and force (right) per axis, one line per controller."""
+    names = list(results)
+    runs = results[names[0]].runs
+    if kind is None:
+        kind = "cubic" if "cubic" in runs else list(runs)[-1]
+    fig = _figure(figsize=(12.0, 8.0), layout="constrained")
+    axes = fig.subplots(3, 2, sharex=True)
+    for name in names:
+        res = results[name].runs[kind].result
+        for i in range(3):
+            axes[i, 0].plot(res.time, res.error[:, i], lw=1.0, label=name)
+            axes[i, 1].plot(res.time, res.tau[:, i], lw=1.0, label=name)
+    for i in range(3):
+        axes[i, 0].set_ylabel(_ERRORS[i])
+        axes[i, 1].set_ylabel(_FORCES[i])
+        for ax in axes[i]:
+            ax.grid(True, alpha=0.3)
+            ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4))
+    axes[0, 0].legend(loc="best", fontsize="small")
+    axes[-1, 0].set_xlabel("time (s)")
+    axes[-1, 1].set_xlabel("time (s)")
+    plant = results[names[0]].config.experiment.plant
+    fig.suptitle(
+        f"Controllers side by side, {LABELS[kind]} reference, {plant} plant: tracking error and "
+        "force per axis"
+    )
+    return fig
+
+
+def plot_controllers(
+    results: Mapping[str, ComparisonResult], out_dir: str | os.PathLike[str], *, fmt: str = "png"
+) -> list[Path]:
+    """Several controllers' comparisons: every figure of :func:`plot_comparison` per
+    controller in ``out_dir/<controller>/``, and ``controllers.<fmt>``
+    (:func:`controllers_figure`) in ``out_dir``; returns the paths."""
+    if fmt not in FORMATS:
+        raise InvalidParameterError(f"fmt must be one of {list(FORMATS)}, got {fmt!r}")
+    out = Path(out_dir)
+    paths = [save_figure(controllers_figure(results), out / f"controllers.{fmt}")]
+    for name, result in results.items():
+        paths += plot_comparison(result, out / name, fmt=fmt)
+    return paths
+
+
+# --------------------------------------------------------------------------------------------
 # Monte-Carlo
 # --------------------------------------------------------------------------------------------
 
@@ -359,7 +412,10 @@ def failed_trials(
 
 
 def monte_carlo_figure(
-    results: Mapping[str, Any], *, tolerance: tuple[float, float, float] = (0.05, 0.05, 0.1)
+    results: Mapping[str, Any],
+    *,
+    tolerance: tuple[float, float, float] = (0.05, 0.05, 0.1),
+    labels: Mapping[str, str] | None = None,
 ) -> Figure:
     """Distributions of overshoot and RMSE per profile and axis, from
         :func:`mecanum_adrc.montecarlo.run_monte_carlo`.
@@ -369,7 +425,9 @@ def monte_carlo_figure(
     a few runs that never reached the goal cannot squash the bulk; the boxes show the
     quartiles, the whiskers the 5th and 95th percentiles of the others (RMSE on a log scale:
     the step's is two decades above the timed profiles'). The title names the plant, the seed,
-    the trial count, the tolerance and the randomization ranges.
+    the trial count, the tolerance and the randomization ranges. ``labels`` names the boxes
+    (default: the profile names of the keys); with several controllers the keys are e.g.
+    ``"cubic/pid"``.
     """
     kinds = list(results)
     first = results[kinds[0]]
@@ -380,7 +438,8 @@ def monte_carlo_figure(
         ("rmse", ("RMSE x (m)", "RMSE y (m)", "RMSE theta (rad)")),
     )
     failed = {k: failed_trials(results[k], tolerance) for k in kinds}
-    ticks = [f"{LABELS[k]}\n({int(failed[k].sum())} failed)" for k in kinds]
+    box_labels = LABELS if labels is None else labels
+    ticks = [f"{box_labels[k]}\n({int(failed[k].sum())} failed)" for k in kinds]
     for r, (key, names) in enumerate(rows):
         for i in range(3):
             ax = axes[r, i]
@@ -403,10 +462,15 @@ def monte_carlo_figure(
     return fig
 
 
-def plot_monte_carlo(results: Mapping[str, Any], path: str | os.PathLike[str]) -> Path:
+def plot_monte_carlo(
+    results: Mapping[str, Any],
+    path: str | os.PathLike[str],
+    *,
+    labels: Mapping[str, str] | None = None,
+) -> Path:
     """Write :func:`monte_carlo_figure` to ``path`` (type by extension; a folder gets
     ``montecarlo.png`` in it, as before); returns the file's path."""
     dest = Path(path)
     if dest.suffix.lower().lstrip(".") not in FORMATS:
         dest = dest / "montecarlo.png"
-    return save_figure(monte_carlo_figure(results), dest)
+    return save_figure(monte_carlo_figure(results, labels=labels), dest)

@@ -207,7 +207,7 @@ def _reference(
 
 
 def simulate(
-    controller: _core.Controller,
+    controller: _core.Controller | _core.LinearAdrc | _core.Pid,
     plant: _core.PaperPlant | _core.WheeledPlant | PlantProtocol,
     pos: ArrayLike | Profile | ProfileSample,
     vel: ArrayLike | None = None,
@@ -216,6 +216,7 @@ def simulate(
     q0: ArrayLike | None = None,
     t_end: float | None = None,
     anti_windup: bool = True,
+    log: str | os.PathLike[str] | None = None,
 ) -> SimulationResult:
     """Run ``controller`` against ``plant`` over a reference.
 
@@ -225,7 +226,7 @@ def simulate(
 
     Parameters
     ----------
-    controller : Controller
+    controller : Controller, LinearAdrc or Pid
         Its robot, gains, period and options are used; the object itself is not modified (the
         run starts from a copy reset at ``q0``).
     plant : PaperPlant, WheeledPlant or PlantProtocol
@@ -250,6 +251,10 @@ def simulate(
     anti_windup : bool
         Tell the controller the force the plant actually delivered when it differs from the
         command (actuator saturation), default True; False models a loop without that feedback.
+    log : path, optional
+        Also write the run log there (:func:`mecanum_adrc.logs.write`), the format by extension:
+        ``.parquet`` (pyarrow), ``.csv``, ``.mcap`` (Foxglove; mcap). The extension and the
+        format's package are checked before the run.
 
     Returns
     -------
@@ -261,7 +266,8 @@ def simulate(
         An array is not (N, 3) or the arrays differ in length.
     InvalidParameterError
         Non-finite values, ``plant.dt != controller.dt``, a ProfileSample without ``q0``, a step
-        Profile without ``t_end``.
+        Profile without ``t_end``; a ``log`` of unknown extension or whose package (the
+        ``logs`` extra) is missing.
     InvalidTypeError
         ``controller`` of the wrong class, a ``plant`` that is neither a core plant nor
         implements :class:`PlantProtocol`, or a non-numeric ``pos``.
@@ -276,6 +282,25 @@ def simulate(
     True
     """
     _validate.instance(controller, "controller", _CONTROLLERS, "a Controller, LinearAdrc or Pid")
+    if log is not None:
+        logs.require(logs.format_of(log, name="log"), "log")  # before the run
+    result = _run(controller, plant, pos, vel, acc, q0, t_end, anti_windup)
+    if log is not None:
+        logs.write(result, log)
+    return result
+
+
+def _run(
+    controller: Any,
+    plant: Any,
+    pos: ArrayLike | Profile | ProfileSample,
+    vel: ArrayLike | None,
+    acc: ArrayLike | None,
+    q0: ArrayLike | None,
+    t_end: float | None,
+    anti_windup: bool,
+) -> SimulationResult:
+    """:func:`simulate` without the log: the core loop or the Python loop."""
     pos_arr, vel, acc, start = _reference(controller, pos, vel, acc, q0, t_end)
     if isinstance(plant, _CORE_PLANTS):
         q = cast(Any, start)  # read and checked by the binding (its messages name q0)

@@ -37,13 +37,13 @@ from typing import Any
 
 import numpy as np
 
-from . import _core, _validate, metrics
-from ._build import make_plant, make_reference
+from . import _core, _validate
+from ._dask import client_for, run_tasks
 from ._sweep_design import FIELDS, Design, apply_point, design_from_dict, load_design
 from .config import from_dict
 from .exceptions import InvalidParameterError
 from .labels import AXES
-from .montecarlo import PER_AXIS, SCALARS, Randomization, progress_bar
+from .montecarlo import PER_AXIS, SCALARS, Randomization, progress_bar, rust_trials
 
 __all__ = [
     "FIELDS",
@@ -105,30 +105,8 @@ def run_chunk(task: Mapping[str, Any]) -> dict[str, np.ndarray]:
         randomization=Randomization(**task["randomization"]),
     )
     cfg, profile, rnd = apply_point(base, task["point"])
-    exp = cfg.experiment
-    _, ref = make_reference(profile, cfg)
-    controller = cfg.make_controller()
-    plant = make_plant(exp.plant, cfg)
-    scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
-    res = _core.monte_carlo_trials(
-        controller,
-        plant,
-        ref.position,
-        ref.velocity,
-        ref.acceleration,
-        start=exp.start,
-        goal=exp.goal,
-        held_scale=scale,
-        trials=task["trials"],
-        seed=task["seed"],
-        first=task["first"],
-        threads=1,
-        mass=rnd.mass,
-        inertia=rnd.inertia,
-        friction=rnd.friction,
-        motor=rnd.motor,
-        disturbance=rnd.disturbance,
-        noise=rnd.noise,
+    res = rust_trials(
+        cfg, profile, rnd, seed=task["seed"], first=task["first"], trials=task["trials"], threads=1
     )
     cols: dict[str, np.ndarray] = {}
     for k in PER_AXIS:
@@ -355,34 +333,6 @@ def read_results(path: str | os.PathLike[str]) -> tuple[Any, dict[str, Any]]:
 # -------------------------------------------------------------------------------------------
 
 
-def _dask_client(client: Any, scheduler: str | None, workers: int | None) -> tuple[Any, tuple]:
-    """(client, the objects this call created and must close, client first)."""
-    try:
-        import distributed
-    except ImportError:
-        raise InvalidParameterError(
-            "backend: 'dask' needs dask.distributed (pip install 'mecanum-adrc[dask]')"
-        ) from None
-    if client is not None:
-        return _validate.instance(client, "client", distributed.Client, "a distributed.Client"), ()
-    if scheduler is not None:
-        _validate.instance(scheduler, "scheduler", str, "an address (tcp://host:port)")
-        try:
-            new = distributed.Client(scheduler, timeout=3)
-            return new, (new,)
-        except (OSError, TimeoutError, ValueError) as exc:
-            msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-            raise InvalidParameterError(
-                f"scheduler: cannot connect to {scheduler!r}: {msg}"
-            ) from None
-    n = _validate.count(workers if workers is not None else 2, "workers", 1)
-    cluster = distributed.LocalCluster(
-        n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None
-    )
-    new = distributed.Client(cluster)
-    return new, (new, cluster)
-
-
 def _run_local(
     tasks: dict[int, dict[str, Any]], finished: Callable[[int, Any], None], threads: int
 ) -> None:
@@ -394,28 +344,6 @@ def _run_local(
             finished(futs[f], f.result())
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
-
-
-def _run_dask(
-    client: Any,
-    tasks: dict[int, dict[str, Any]],
-    finished: Callable[[int, Any], None],
-    retries: int,
-    key: str,
-) -> None:
-    """Run the chunks as Dask tasks (``retries`` each), handling each result as it arrives."""
-    import distributed
-
-    futs = {
-        client.submit(run_chunk, task, key=f"sweep-{key}-{cid}", retries=retries, pure=False): cid
-        for cid, task in tasks.items()
-    }
-    try:
-        for f in distributed.as_completed(futs):
-            finished(futs[f], f.result())
-    except BaseException:
-        client.cancel(list(futs))
-        raise
 
 
 def sweep(
@@ -485,7 +413,7 @@ def sweep(
     points = design.points()
     pa = _pyarrow() if out is not None else None
     # connect first: a bad scheduler fails before anything is written or run
-    dclient, owned = _dask_client(client, scheduler, workers) if backend == "dask" else (None, ())
+    dclient, owned = client_for(client, scheduler, workers) if backend == "dask" else (None, ())
     try:
         parts = _Parts(Path(out), design, len(chunks)) if out is not None else None
         results: dict[int, dict[str, Any]] = {}
@@ -510,8 +438,8 @@ def sweep(
             _run_local(tasks, finished, workers or os.cpu_count() or 1)
         else:
             # a key of this call's own: never the stored result of an earlier call's task
-            key = f"{design.fingerprint()[:12]}-{uuid.uuid4().hex[:8]}"
-            _run_dask(dclient, tasks, finished, retries, key)
+            key = f"sweep-{design.fingerprint()[:12]}-{uuid.uuid4().hex[:8]}"
+            run_tasks(dclient, run_chunk, tasks, finished, retries, key)
     finally:
         for obj in owned:
             obj.close()
