@@ -146,3 +146,20 @@ def test_montecarlo_side_by_side_and_the_adrc_summary_unchanged(tmp_path):
     # the CLI's default widths are Randomization()'s
     got = both["controllers"]["pid"]["summary"]["cubic"]["rmse_x"]["mean"]
     assert got == pytest.approx(float(pid.metrics["rmse"][:, 0].mean()), rel=1e-12)
+
+
+def test_figures_per_controller_and_overlaid(tmp_path):
+    pytest.importorskip("matplotlib")
+    png = b"\x89PNG\r\n\x1a\n"
+    assert (
+        main(["compare", "--quiet", *FLAGS, "--controller", "adrc,pid", "--out", str(tmp_path)])
+        == 0
+    )
+    assert (tmp_path / "controllers.png").read_bytes()[:8] == png
+    for name in ("adrc", "pid"):
+        for stem in ("response_step", "response_cubic", "overview", "error_history_cubic"):
+            assert (tmp_path / name / f"{stem}.png").read_bytes()[:8] == png
+    mc = ["montecarlo", "--quiet", "--plant", "paper", "--trials", "4", "--profiles", "cubic"]
+    assert main([*mc, "--controller", "ladrc,pid", "--plot", str(tmp_path / "mc.svg")]) == 0
+    svg = (tmp_path / "mc.svg").read_text()
+    assert "ladrc" in svg and "pid" in svg  # one box per profile and controller, labelled
