@@ -92,12 +92,15 @@ class ComparisonResult:
             "schema": JSON_SCHEMA,
             "config": _finite_or_null(self.config.to_dict()),
             "units": _units(),
-            "profiles": self._profiles_json(),
+            "profiles": self.profiles_json(),
             "paper": PAPER_TABLES,
         }
         return out
 
-    def _profiles_json(self) -> dict[str, Any]:
+    def profiles_json(self) -> dict[str, Any]:
+        """The ``profiles`` entry of :meth:`to_json`: per profile its label, duration, metrics
+        (per axis) and extra metrics; NaN and inf as None."""
+
         def clean(x: float) -> float | None:
             return None if not math.isfinite(x) else x
 
@@ -136,7 +139,7 @@ def controllers_json(results: dict[str, ComparisonResult]) -> dict[str, Any]:
         "controllers": {
             name: {
                 "gains": _finite_or_null(r.config.baseline_gains(name)),
-                "profiles": r._profiles_json(),
+                "profiles": r.profiles_json(),
             }
             for name, r in results.items()
         },
