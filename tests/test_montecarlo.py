@@ -225,3 +225,21 @@ def test_cli_on_a_local_cluster_prints_the_local_statistics(tmp_path):
     assert proc.stderr.strip() == (
         "mecanum-adrc: error: --threads: local threads, not with --workers/--scheduler"
     )
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "needle"),
+    [
+        ({"randomization": Randomization(mass=1.5)}, "mass"),
+        ({"randomization": Randomization(noise=(-1.0, 0.0, 0.0))}, "noise"),
+    ],
+)
+def test_bad_widths_on_dask_fail_before_a_cluster_starts(monkeypatch, kwargs, needle):
+    from mecanum_adrc import montecarlo as mc
+
+    def never(*args, **kw):
+        raise AssertionError("a Dask session was opened")
+
+    monkeypatch.setattr(mc, "session", never)
+    with pytest.raises(InvalidParameterError, match=needle):
+        monte_carlo(SMALL, trials=2, workers=2, **kwargs)

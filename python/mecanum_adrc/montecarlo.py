@@ -247,6 +247,7 @@ def monte_carlo(
         _validate.function(progress, "progress", "callable as progress(done, trials)")
     cfg.controller_for(controller)  # its gains checked before any trial
     if dask:
+        _check_in_core(cfg, profile, controller, seed, rnd)  # before a cluster starts
         with session(client, scheduler, workers, "client/scheduler/workers") as c:
             return _dask_monte_carlo(
                 c, cfg, profile, controller, trials, seed, rnd, chunk, progress, retries
@@ -306,12 +307,15 @@ def rust_trials(
     first: int,
     trials: int,
     threads: int | None,
+    periods: int | None = None,
 ) -> dict[str, np.ndarray]:
     """Trials ``first .. first + trials`` of one profile on a core plant: one call into Rust
     (``_core.monte_carlo_trials``, GIL released, ``threads`` rayon threads); the per-trial
-    metric arrays (``rmse`` ... ``failed``)."""
+    metric arrays (``rmse`` ... ``failed``). ``periods``: only the reference's first periods
+    (a check run)."""
     exp = cfg.experiment
     _, ref = make_reference(profile, cfg)
+    cut = slice(None) if periods is None else slice(periods)
     scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
     move: dict[str, Any] = {"start": exp.start, "goal": exp.goal, "held_scale": scale}
     widths = dataclasses.asdict(rnd)  # mass, inertia, friction, motor, disturbance, noise
@@ -321,9 +325,9 @@ def rust_trials(
     return _core.monte_carlo_trials(  # type: ignore[no-any-return]
         cfg.controller_for(controller),
         make_plant(exp.plant, cfg),
-        ref.position,
-        ref.velocity,
-        ref.acceleration,
+        ref.position[cut],
+        ref.velocity[cut],
+        ref.acceleration[cut],
         **move,
         **run,
         **widths,
@@ -344,6 +348,30 @@ def run_trials(task: Mapping[str, Any]) -> dict[str, np.ndarray]:
         return {k: np.stack([r[k] for r in rows]) for k in rows[0]}
     return rust_trials(
         cfg, profile, rnd, controller=controller, seed=seed, first=first, trials=n, threads=1
+    )
+
+
+def _check_in_core(
+    cfg: Config, profile: str, controller: str, seed: int, rnd: Randomization
+) -> None:
+    """One trial of one control period, here, in the core: its checks of the widths, the
+    controller and the move, so that a Dask run with a bad value fails in one line before a
+    cluster starts or a task is sent (a Python plant's run is checked on the paper plant; the
+    widths' rules are the same)."""
+    check = cfg
+    if cfg.experiment.plant in PYTHON_PLANTS:
+        exp = dataclasses.replace(cfg.experiment, plant="paper")
+        check = dataclasses.replace(cfg, experiment=exp)
+    rust_trials(
+        check,
+        profile,
+        rnd,
+        controller=controller,
+        seed=seed,
+        first=0,
+        trials=1,
+        threads=1,
+        periods=1,
     )
 
 
