@@ -118,14 +118,21 @@ def test_bad_controller_names_give_one_line_naming_the_flag(capsys, command, val
     assert "adrc, ladrc, pid" in err[0]
 
 
-def test_shaping_is_the_adrcs_only(capsys):
+def test_shaping_is_the_adrcs_only_and_refused_before_any_run(monkeypatch):
+    from mecanum_adrc import experiments
+
+    shaped = dataclasses.replace(
+        CFG, experiment=dataclasses.replace(CFG.experiment, shaping_rate=100.0)
+    )
     with pytest.raises(InvalidParameterError, match="shaping.*'pid'"):
-        run_comparison(
-            dataclasses.replace(
-                CFG, experiment=dataclasses.replace(CFG.experiment, shaping_rate=100.0)
-            ),
-            controller="pid",
-        )
+        run_comparison(shaped, controller="pid")
+
+    def never(*args, **kwargs):
+        raise AssertionError("a comparison ran")
+
+    monkeypatch.setattr(experiments, "run_comparison", never)
+    with pytest.raises(InvalidParameterError, match="shaping.*'ladrc'"):
+        run_controllers(shaped, ("adrc", "ladrc"))
 
 
 def test_montecarlo_side_by_side_and_the_adrc_summary_unchanged(tmp_path):

@@ -216,13 +216,8 @@ def run_comparison(
     exp = cfg.experiment
     validate_experiment(exp)
     _validate.option(controller, "controller", CONTROLLERS)
-    controllers = {"": cfg.controller_for(controller)}
+    controllers = {"": _controller(cfg, controller)}
     if exp.shaped:
-        if controller != "adrc":
-            raise InvalidParameterError(
-                f"controller: actuator shaping (shaping_rate, shaping_jerk) is the ADRC's "
-                f"only, not {controller!r}'s"
-            )
         shaped = cfg.make_controller()
         shaped.set_shaping(exp.shaping_rate, exp.shaping_jerk)
         controllers["_shaped"] = shaped
@@ -245,6 +240,17 @@ def run_comparison(
     return ComparisonResult(cfg, runs, controller)
 
 
+def _controller(cfg: Config, name: str) -> Any:
+    """The controller ``name`` of ``cfg``; refused with a baseline when the experiment asks for
+    actuator shaping (the ADRC's only)."""
+    if cfg.experiment.shaped and name != "adrc":
+        raise InvalidParameterError(
+            f"controller: actuator shaping (shaping_rate, shaping_jerk) is the ADRC's only, "
+            f"not {name!r}'s"
+        )
+    return cfg.controller_for(name)
+
+
 def run_controllers(
     config: Config | None = None, controllers: tuple[str, ...] = ("adrc",), **plant_options: Any
 ) -> dict[str, ComparisonResult]:
@@ -255,7 +261,7 @@ def run_controllers(
     _validate.instance(cfg, "config", Config, "a Config")
     names = check_controllers(controllers)
     for name in names:
-        cfg.controller_for(name)
+        _controller(cfg, name)
     return {name: run_comparison(cfg, controller=name, **plant_options) for name in names}
 
 
