@@ -243,3 +243,24 @@ def test_bad_widths_on_dask_fail_before_a_cluster_starts(monkeypatch, kwargs, ne
     monkeypatch.setattr(mc, "session", never)
     with pytest.raises(InvalidParameterError, match=needle):
         monte_carlo(SMALL, trials=2, workers=2, **kwargs)
+
+
+@pytest.mark.parametrize(
+    ("extra", "line"),
+    [
+        (["--workers", "1", "--mass", "1.5"], "mass must be a relative half-width in [0, 1)"),
+        (["--scheduler", "tcp://127.0.0.1:9"], "scheduler: cannot connect to 'tcp://127.0.0.1:9'"),
+    ],
+)
+def test_cli_dask_errors_are_one_line(extra, line):
+    pytest.importorskip("distributed")
+    proc = subprocess.run(
+        [sys.executable, "-m", "mecanum_adrc", "montecarlo", "--plant", "paper", "--trials", "2"]
+        + extra,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 2
+    err = proc.stderr.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"mecanum-adrc: error: {line}"), proc.stderr
