@@ -135,14 +135,19 @@ def test_shaping_is_the_adrcs_only_and_refused_before_any_run(monkeypatch):
         run_controllers(shaped, ("adrc", "ladrc"))
 
 
-def test_montecarlo_side_by_side_and_the_adrc_summary_unchanged(tmp_path):
-    base = ["montecarlo", "--plant", "paper", "--trials", "8", "--profiles", "cubic", "--quiet"]
+def test_montecarlo_side_by_side_and_the_adrc_summary_unchanged(tmp_path, capsys):
+    base = ["montecarlo", "--plant", "paper", "--trials", "8", "--profiles", "cubic"]
     docs = []
-    for extra in ([], ["--controller", "adrc,pid"]):
+    for extra in (["--quiet"], ["--controller", "adrc,pid"]):
         js = tmp_path / f"{len(docs)}.json"
         assert main([*base, *extra, "--json", str(js)]) == 0
         docs.append(json.loads(js.read_text()))
     single, both = docs
+    lines = capsys.readouterr().out.splitlines()
+    for name in ("adrc", "pid"):  # one table row per metric, axis and controller
+        st = both["controllers"][name]["summary"]["cubic"]["rmse_y"]
+        row = next(line for line in lines if line.startswith(f"rmse(y) {name} "))
+        assert row.split()[2:] == [_fmt(st["mean"]), f"({_fmt(st['p95'])})"]
     assert single["schema"] == "mecanum-adrc/montecarlo/1" and "controllers" not in single
     assert both["schema"] == "mecanum-adrc/montecarlo-controllers/1"
     assert both["controllers"]["adrc"]["summary"] == single["summary"]
