@@ -43,7 +43,7 @@ from .experiments import (
 )
 from .labels import AXES, LABELS
 from .metrics import SUMMARY_UNITS
-from .montecarlo import Randomization, run_monte_carlo
+from .montecarlo import Randomization, check_run, run_monte_carlo
 from .plotting import (
     FORMATS,
     plot_comparison,
@@ -501,8 +501,9 @@ def _montecarlo(args: argparse.Namespace) -> int:
         disturbance=tuple(args.disturbance),
         noise=tuple(args.noise),
     )
-    for name in controllers:
-        cfg.controller_for(name)  # the gains checked before any trial
+    profile = (args.profiles or cfg.experiment.profiles or ("cubic",))[0]
+    for name in controllers:  # the gains, widths and move checked in the core, before any work
+        check_run(cfg, profile, name, args.seed, rnd)
     options: dict[str, Any] = {
         "profiles": args.profiles,
         "show_progress": _show_progress(args),

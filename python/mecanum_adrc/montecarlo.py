@@ -247,7 +247,7 @@ def monte_carlo(
         _validate.function(progress, "progress", "callable as progress(done, trials)")
     cfg.controller_for(controller)  # its gains checked before any trial
     if dask:
-        _check_in_core(cfg, profile, controller, seed, rnd)  # before a cluster starts
+        check_run(cfg, profile, controller, seed, rnd)  # before a cluster starts
         with session(client, scheduler, workers, "client/scheduler/workers") as c:
             return _dask_monte_carlo(
                 c, cfg, profile, controller, trials, seed, rnd, chunk, progress, retries
@@ -351,13 +351,12 @@ def run_trials(task: Mapping[str, Any]) -> dict[str, np.ndarray]:
     )
 
 
-def _check_in_core(
-    cfg: Config, profile: str, controller: str, seed: int, rnd: Randomization
-) -> None:
-    """One trial of one control period, here, in the core: its checks of the widths, the
-    controller and the move, so that a Dask run with a bad value fails in one line before a
-    cluster starts or a task is sent (a Python plant's run is checked on the paper plant; the
-    widths' rules are the same)."""
+def check_run(cfg: Config, profile: str, controller: str, seed: int, rnd: Randomization) -> None:
+    """Raise the error a run of ``controller`` with these widths would raise, from one trial of
+    one control period here, in the core (its checks of the widths, the controller and the
+    move): a Dask run with a bad value fails in one line before a cluster starts or a task is
+    sent. A Python plant's run is checked on the paper plant (the widths' rules are the same)."""
+    _validate.option(profile, "profile", PROFILE_ORDER)
     check = cfg
     if cfg.experiment.plant in PYTHON_PLANTS:
         exp = dataclasses.replace(cfg.experiment, plant="paper")
