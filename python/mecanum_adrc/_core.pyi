@@ -673,7 +673,7 @@ class PaperPlant:
         """Sub-steps per control period."""
 
 def simulate(
-    controller: Controller,
+    controller: Controller | LinearAdrc | Pid,
     plant: PaperPlant | WheeledPlant,
     pos: ArrayLike,
     vel: ArrayLike,
@@ -701,7 +701,7 @@ def tuning_report(
     arguments of :class:`LinearAdrc` and :class:`Pid` from the same wn and wo)."""
 
 def monte_carlo_trials(
-    controller: Controller,
+    controller: Controller | LinearAdrc | Pid,
     plant: PaperPlant | WheeledPlant,
     pos: ArrayLike,
     vel: ArrayLike,

@@ -17,6 +17,10 @@ Schema (units in brackets)::
                   the boundary observer's layer width 3 sigma; only with "boundary"),
                   latency [periods] (declared measurement latency, 0-64, compensated),
                   torque_limit [N m] (per-wheel limit known to the controller: anti-windup)
+    [baselines]   gains of the baseline controllers of ``--controller ladrc,pid`` (optional;
+                  left out: derived from [gains], the same closed-loop bandwidth; see
+                  :class:`BaselineConfig`): ladrc_controller_bandwidth [rad/s],
+                  ladrc_observer_bandwidth [rad/s], pid_bandwidth [rad/s], pid_filter_ratio [-]
     [experiment]  start, goal [m, m, rad], duration [s], settle [s],
                   plant = "wheeled" | "paper" | "mujoco" (needs mecanum-adrc[mujoco]),
                   sensors = "odometry_imu" | "tracker" | "odometry" | "ideal" (wheeled plant),
@@ -38,7 +42,7 @@ from pathlib import Path
 from typing import Any
 
 from . import _core, _validate
-from .exceptions import InvalidParameterError
+from .exceptions import InvalidParameterError, MecanumAdrcError
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -46,6 +50,8 @@ else:  # pragma: no cover - exercised on Python 3.10 only
     import tomli as tomllib
 
 __all__ = [
+    "BaselineConfig",
+    "CONTROLLERS",
     "Config",
     "ControllerConfig",
     "CONTROLLER_MODELS",
@@ -67,6 +73,10 @@ SENSORS: tuple[str, ...] = ("odometry_imu", "tracker", "odometry", "ideal")
 #: The controller's nominal model: the robot as configured, or the plant's no-slip equivalent.
 CONTROLLER_MODELS: tuple[str, ...] = ("nominal", "equivalent")
 
+#: Controllers ``compare`` and ``montecarlo`` run (``--controller``): the paper's ADRC, the
+#: linear ADRC and the PID baselines (:class:`mecanum_adrc.LinearAdrc`, :class:`mecanum_adrc.Pid`).
+CONTROLLERS: tuple[str, ...] = ("adrc", "ladrc", "pid")
+
 _ROBOT_KEYS = ("mass", "wheel_radius", "d1", "d2", "platform_inertia", "wheel_inertia", "friction")
 _GAIN_KEYS = ("c1", "c2", "c3", "cutoff", "k1", "k2")
 
@@ -85,6 +95,34 @@ class ControllerConfig:
     noise: float | tuple[float, ...] | None = None
     latency: int | None = None
     torque_limit: float | None = None
+
+
+@dataclass(frozen=True)
+class BaselineConfig:
+    """Gains of the baseline controllers; each a number, 3 numbers (x, y, theta) or None.
+
+    None (the default) derives the gain from ``[gains]`` so that every controller has the
+    paper's ADRC's closed-loop bandwidth ``w_n = sqrt(K1)`` per axis (docs/experiment.md,
+    "Controllers side by side"):
+
+    Attributes
+    ----------
+    ladrc_controller_bandwidth : rad/s
+        w_c of the linear ADRC's law (kp = w_c^2, kd = 2 w_c); default ``sqrt(K1)``, the
+        ADRC's law itself when ``K2 = 2 sqrt(K1)`` (zeta = 1, the paper's gains).
+    ladrc_observer_bandwidth : rad/s
+        w_o of its extended state observer (triple pole); default the ADRC's disturbance-filter
+        cut-off, so that both disturbance estimates have the same bandwidth.
+    pid_bandwidth : rad/s
+        w of the PID's closed loop ``(s + w)^3``; default ``sqrt(K1)``.
+    pid_filter_ratio : -
+        N of the PID's derivative filter ``T_f = 1 / (N w)``; default the core's (10).
+    """
+
+    ladrc_controller_bandwidth: Any = None
+    ladrc_observer_bandwidth: Any = None
+    pid_bandwidth: Any = None
+    pid_filter_ratio: Any = None
 
 
 @dataclass(frozen=True)
@@ -157,26 +195,70 @@ class Config:
     gains: _core.Gains = field(default_factory=_core.Gains)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     experiment: ExperimentConfig = field(default_factory=ExperimentConfig)
+    baselines: BaselineConfig = field(default_factory=BaselineConfig)
 
-    def make_controller(self, plant: Any = None) -> _core.Controller:
-        """A :class:`~mecanum_adrc.Controller` with this configuration; with
-        ``experiment.controller_model == "equivalent"`` and a ``plant`` that has an equivalent
-        model (``plant.equivalent_robot()``, the wheeled plant), its nominal Robot is that
-        model instead of ``robot``."""
-        c = self.controller
-        robot = self.robot
+    def controller_robot(self, plant: Any = None) -> _core.Robot:
+        """The controllers' nominal model: ``robot``, or with ``experiment.controller_model ==
+        "equivalent"`` and a ``plant`` that has an equivalent model (``plant.equivalent_robot()``,
+        the wheeled plant) that model."""
         equivalent = getattr(plant, "equivalent_robot", None)
         if self.experiment.controller_model == "equivalent" and callable(equivalent):
-            robot = equivalent()
+            return equivalent()  # type: ignore[no-any-return]
+        return self.robot
+
+    def make_controller(self, plant: Any = None) -> _core.Controller:
+        """A :class:`~mecanum_adrc.Controller` with this configuration, on
+        :meth:`controller_robot` of ``plant``."""
+        c = self.controller
+        robot = self.controller_robot(plant)
         return _core.Controller(
             robot, self.gains, c.dt, observer=c.observer, rejection=c.rejection,
             noise=c.noise, latency=c.latency, torque_limit=c.torque_limit,
         )  # fmt: skip
 
+    def baseline_gains(self, kind: str) -> dict[str, Any]:
+        """The gains of controller ``kind`` (one of :data:`CONTROLLERS`) as plain data: the
+        ADRC's ``[gains]``, or the baseline's bandwidths (rad/s; per axis) from ``[baselines]``
+        or derived (:class:`BaselineConfig`)."""
+        kind = _validate.option(kind, "controller", CONTROLLERS)
+        g, b = self.gains, self.baselines
+        if kind == "adrc":
+            return {k: _plain(getattr(g, k)) for k in _GAIN_KEYS}
+        wn = [math.sqrt(float(k)) for k in g.k1]  # the ADRC's closed-loop bandwidth (rad/s)
+
+        def given(value: Any, default: Any) -> Any:
+            return default if value is None else _plain(value)
+
+        if kind == "ladrc":
+            return {
+                "controller_bandwidth": given(b.ladrc_controller_bandwidth, wn),
+                "observer_bandwidth": given(b.ladrc_observer_bandwidth, _plain(g.cutoff)),
+            }
+        pid: dict[str, Any] = {"bandwidth": given(b.pid_bandwidth, wn)}
+        if b.pid_filter_ratio is not None:  # else the core's default
+            pid["filter_ratio"] = _plain(b.pid_filter_ratio)
+        return pid
+
+    def controller_for(
+        self, kind: str, plant: Any = None
+    ) -> _core.Controller | _core.LinearAdrc | _core.Pid:
+        """The controller ``kind`` ("adrc": :meth:`make_controller`; "ladrc", "pid": the
+        baselines with :meth:`baseline_gains`), with this period, on :meth:`controller_robot`
+        of ``plant`` (every kind gets the same nominal model)."""
+        gains = self.baseline_gains(kind)
+        dt = self.controller.dt
+        if kind == "adrc":
+            return self.make_controller(plant)
+        robot = self.controller_robot(plant)
+        if kind == "ladrc":
+            return _core.LinearAdrc(robot, dt=dt, **gains)
+        return _core.Pid(robot, dt=dt, **gains)
+
     def to_dict(self) -> dict[str, Any]:
-        """Plain data (floats, lists, strings), the TOML document's content."""
+        """Plain data (floats, lists, strings), the TOML document's content; ``baselines`` only
+        with the gains that are set (none by default: they are derived)."""
         r, g = self.robot, self.gains
-        return {
+        out = {
             "robot": {k: _plain(getattr(r, k)) for k in _ROBOT_KEYS},
             "gains": {k: _plain(getattr(g, k)) for k in _GAIN_KEYS},
             "controller": {
@@ -186,6 +268,12 @@ class Config:
             },
             "experiment": {k: _plain(v) for k, v in dataclasses.asdict(self.experiment).items()},
         }
+        set_ = {
+            k: _plain(v) for k, v in dataclasses.asdict(self.baselines).items() if v is not None
+        }
+        if set_:
+            out["baselines"] = set_
+        return out
 
 
 def _plain(v: Any) -> Any:
@@ -319,10 +407,10 @@ def from_dict(data: Mapping[str, Any]) -> Config:
         Unknown sections or keys, or invalid values (the message names them).
     """
     _validate.instance(data, "data", Mapping, "a mapping of sections (parsed TOML)")
-    unknown = sorted(set(data) - {"robot", "gains", "controller", "experiment"})
+    unknown = sorted(set(data) - {"robot", "gains", "controller", "experiment", "baselines"})
     if unknown:
         raise InvalidParameterError(
-            f"unknown sections {unknown}; known: robot, gains, controller, experiment"
+            f"unknown sections {unknown}; known: robot, gains, controller, experiment, baselines"
         )
     robot = _core.Robot(**_section(data, "robot", _ROBOT_KEYS))
     gains = _core.Gains(**_section(data, "gains", _GAIN_KEYS))
@@ -334,8 +422,18 @@ def from_dict(data: Mapping[str, Any]) -> Config:
     controller = dataclasses.replace(ControllerConfig(), **ctrl_sec)
     exp_keys = tuple(f.name for f in dataclasses.fields(ExperimentConfig))
     experiment = _experiment(_section(data, "experiment", exp_keys))
-    cfg = Config(robot=robot, gains=gains, controller=controller, experiment=experiment)
+    base_keys = tuple(f.name for f in dataclasses.fields(BaselineConfig))
+    baselines = BaselineConfig(**_section(data, "baselines", base_keys))
+    cfg = Config(
+        robot=robot, gains=gains, controller=controller, experiment=experiment, baselines=baselines
+    )
     cfg.make_controller()  # validates dt, observer and the cut-offs against Nyquist
+    if "baselines" in data:  # the gains given: checked now, the message naming the section
+        for kind in ("ladrc", "pid"):
+            try:
+                cfg.controller_for(kind)
+            except MecanumAdrcError as exc:
+                raise type(exc)(f"[baselines] ({kind}): {exc}") from None
     return cfg
 
 
