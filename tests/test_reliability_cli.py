@@ -127,8 +127,11 @@ def test_ctrl_c_stops_quiet_montecarlo_and_keeps_an_old_file(tmp_path: Path):
 
 def test_ctrl_c_stops_compare_within_a_second(tmp_path: Path):
     js = tmp_path / "c.json"
-    # a long move (200 s at 1 ms per profile): the run takes far longer than the test waits
-    args = ["compare", "--duration", "200", "--json", str(js)]
+    # a long move on the MuJoCo plant (100 s at 1 ms, about half a millisecond per period): the
+    # run takes far longer than the test waits, even on an idle machine (the wheeled plant's 200 s
+    # took only a few seconds once it became faster), and its arrays stay small
+    args = ["compare", "--plant", "mujoco", "--profiles", "cubic", "--duration", "100"]
+    args += ["--json", str(js)]
     code, elapsed, err = _interrupt(args, "mecanum-adrc", "stdout")
     assert code == 130
     assert elapsed < 1.0
