@@ -281,7 +281,9 @@ impl Controller {
     }
 
     /// The kernel over the nominal period, or over another one with its constants `other`.
-    #[inline]
+    /// Inlined into the step; the optional stages (latency, torque limit) are out of line, so
+    /// that the default path stays as short as before they existed (docs/benchmarks.md).
+    #[inline(always)]
     fn run(
         &mut self,
         other: Option<&Coeffs>,
@@ -296,9 +298,7 @@ impl Controller {
         let held = self.state.tau;
         let c = other.unwrap_or(&self.coeffs);
         if self.delay.is_on() {
-            // The observer's period ended d periods ago: the force sent then.
-            self.state.tau = self.delay.ago(self.delay.periods);
-            self.state.pred = c.prediction(&self.state);
+            delayed_input(&mut self.state, &self.delay, c);
         }
         kernel::step(
             self.options.observer,
@@ -322,6 +322,7 @@ impl Controller {
 
     /// Latency: the kernel's law used the delayed measurement and velocity estimate; move it to
     /// the pose and mean velocity predicted for now (section 6.1; the law is affine in both).
+    #[inline(never)]
     fn compensate(&mut self, y: &Vector3<f64>) {
         let st = &self.state;
         let c = &self.coeffs;
@@ -350,6 +351,7 @@ impl Controller {
     /// Torque limit (section 6.2): braking-curve conditioning on the position error of the pose
     /// the law used, scaling to the limit at its heading; the observer takes the result as
     /// applied.
+    #[inline(never)]
     fn limit_torque(&mut self, y: &Vector3<f64>, p: &Vector3<f64>) {
         let q = if self.delay.is_on() {
             self.delay.q
@@ -589,6 +591,14 @@ impl Controller {
     pub fn last_force(&self) -> Vector3<f64> {
         axes(&self.state.tau)
     }
+}
+
+/// Latency: the observer's period ended d periods ago, so it takes the force sent then (out of
+/// line: the default step does not carry it).
+#[inline(never)]
+fn delayed_input(state: &mut State, delay: &Delay, c: &Coeffs) {
+    state.tau = delay.ago(delay.periods);
+    state.pred = c.prediction(state);
 }
 
 #[cfg(test)]

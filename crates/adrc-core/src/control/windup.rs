@@ -67,6 +67,8 @@ pub(super) struct Windup {
     /// `M sign(e) max(0, K1 |e| - K2 sqrt(2 a_b |e|))`.
     mk1: Lanes,
     mk2s: Lanes,
+    /// A finite limit or a deceleration is set (cached: tested on every step).
+    on: bool,
 }
 
 impl Windup {
@@ -104,13 +106,14 @@ impl Windup {
             brake,
             mk1,
             mk2s,
+            on: limit.is_finite() || declared.is_some(),
         }
     }
 
     /// Whether a finite limit or a deceleration is set.
     #[inline]
     pub(super) fn is_on(&self) -> bool {
-        self.limit.is_finite() || self.declared.is_some()
+        self.on
     }
 
     /// The braking deceleration per axis (m/s², m/s², rad/s²).
