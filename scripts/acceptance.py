@@ -16,10 +16,11 @@ the TRUE pose of the plant (never on the measurement):
   (``torque_limit=1.5``) and, where the plant has a traction limit, the braking deceleration
   (section 6.2 of docs/model.md: half the plant's traction per axis on the diagonal): Mp <= 1 %
   on x and y, final |error| <= 0.1 mm after 7 s;
-- ``montecarlo``: the default Monte-Carlo ranges on the wheeled plant with its default sensors
-  (encoders + IMU), plus a payload (mass and yaw inertia +-50 % instead of +-20 %) and a
-  floor-friction variation (viscous friction and rolling resistance +-70 % instead of +-50 %):
-  no trial loses the heading (the core's failure count), p95 RMSE <= 2e-3 m on x and y.
+- ``montecarlo``: the default Monte-Carlo ranges plus a payload (mass and yaw inertia +-50 %
+  instead of +-20 %) and a floor-friction variation (viscous friction and rolling resistance
+  +-70 % instead of +-50 %) on the wheeled plant, with its default sensors (encoders + IMU),
+  with row (b)'s sensors declared as in row (b), and with the exact pose: no trial loses the
+  heading (the core's failure count), p95 RMSE <= 2e-3 m on x and y.
 
 Prints a markdown table and writes JSON (``--json``); ``--write`` puts the table into
 docs/experiment.md between ``<!-- BEGIN GENERATED acceptance -->`` and ``<!-- END GENERATED
@@ -43,7 +44,7 @@ from typing import Any
 import numpy as np
 
 import mecanum_adrc as ma
-from mecanum_adrc import metrics
+from mecanum_adrc import _core, metrics
 from mecanum_adrc._build import make_plant, make_reference
 from mecanum_adrc.config import Config, load_config
 from mecanum_adrc.montecarlo import Randomization, monte_carlo
@@ -75,7 +76,7 @@ ROW_PLANTS = {
     "ideal": PLANTS,
     "noisy": PLANTS,
     "saturated": PLANTS,
-    "montecarlo": ("wheeled", "wheeled, exact pose"),
+    "montecarlo": ("wheeled", "wheeled, tracker of (b)", "wheeled, exact pose"),
 }
 ROW_TITLE = {
     "ideal": "(a) ideal pose, S-curve",
@@ -249,6 +250,33 @@ def run_montecarlo(
     }
 
 
+def run_montecarlo_declared(cfg: Config, trials: int, seed: int = 0) -> dict[str, float]:
+    """The Monte-Carlo row on the wheeled plant measuring with row (b)'s sensors (tracker,
+    50 um / 0.5 mrad, 2-period delay), declared to the controller as in row (b): the same
+    call into the core as :func:`mecanum_adrc.montecarlo.monte_carlo` makes, with this plant
+    and controller (the runner takes a sensor set by name only)."""
+    exp = dataclasses.replace(cfg.experiment, plant="wheeled")
+    cfg = dataclasses.replace(cfg, experiment=exp)
+    _, ref = make_reference("cubic", cfg)
+    plant = make_plant("wheeled", cfg, sensors=noisy_sensors())
+    ctrl = controller(cfg, "wheeled", "noisy", plant)
+    widths = dataclasses.asdict(RANDOMIZATION)
+    for name in ("disturbance", "noise"):
+        widths[name] = tuple(widths[name])
+    scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
+    out = _core.monte_carlo_trials(
+        ctrl, plant, ref.position, ref.velocity, ref.acceleration, start=exp.start,
+        goal=exp.goal, held_scale=scale, trials=trials, seed=seed, first=0, threads=None,
+        **widths,
+    )  # fmt: skip
+    rmse = out["rmse"]
+    return {
+        "heading lost": float(np.count_nonzero(out["failed"])),
+        "p95 RMSE x, y": float(max(np.percentile(rmse[:, 0], 95), np.percentile(rmse[:, 1], 95))),
+        "trials": float(rmse.shape[0]),
+    }
+
+
 def mujoco_available() -> bool:
     try:
         import mujoco  # noqa: F401
@@ -268,6 +296,9 @@ def run_all(
             if kind.split(",")[0] not in plants or (kind == "mujoco" and not mujoco_available()):
                 continue
             if row == "montecarlo":
+                if kind.endswith("tracker of (b)"):
+                    out[row][kind] = run_montecarlo_declared(cfg, trials)
+                    continue
                 sensors = "ideal" if kind.endswith("exact pose") else None
                 out[row][kind] = run_montecarlo(cfg, trials, sensors=sensors)
             else:

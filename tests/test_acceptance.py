@@ -4,8 +4,8 @@ trials instead of 500). Every bound asserted is the issue's target, judged on th
 
 The one row the candidate does not meet, the Monte-Carlo p95 RMSE on the wheeled plant with
 its default odometry + IMU sensors (y: the odometry's drift, which no gain can see), is
-asserted where it is met: with the exact pose, and on x (docs/experiment.md, "Acceptance of the
-candidate defaults").
+asserted where it is met: with the exact pose, with row (b)'s declared tracker, and on x
+(docs/experiment.md, "Acceptance of the candidate defaults").
 """
 
 from __future__ import annotations
@@ -91,12 +91,16 @@ def test_declared_noise_and_delay_are_what_the_wheeled_plant_measures():
 
 
 def test_monte_carlo_row_at_reduced_trials():
-    """40 trials (500 in the script): no trial loses the heading with either sensor set; the
-    p95 RMSE target holds with the exact pose on x and y, and with odometry + IMU on x."""
+    """40 trials (500 in the script): no trial loses the heading with any of the three sensor
+    sets; the p95 RMSE target holds with the exact pose and with row (b)'s declared tracker on
+    x and y, and with odometry + IMU on x."""
     exact = acceptance.run_montecarlo(CFG, 40, sensors="ideal")
     assert exact["heading lost"] == 0.0
     assert exact["p95 RMSE x, y"] <= ISSUE["montecarlo"]["p95 RMSE x, y"]
     cfg = CFG
+    declared = acceptance.run_montecarlo_declared(CFG, 40)
+    assert declared["heading lost"] == 0.0
+    assert declared["p95 RMSE x, y"] <= ISSUE["montecarlo"]["p95 RMSE x, y"]
     mc = acceptance.monte_carlo(
         cfg, profile="cubic", trials=40, randomization=acceptance.RANDOMIZATION
     )
