@@ -74,23 +74,34 @@ def _interrupt(args: list[str], started: str, stream: str) -> tuple[int, float, 
     proc = subprocess.Popen(
         _cli(*args), stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=ENV, text=False
     )
-    watched = proc.stdout if stream == "stdout" else proc.stderr
-    assert watched is not None
-    seen = b""
-    deadline = time.monotonic() + 120
-    while started.encode() not in seen:
-        assert time.monotonic() < deadline, seen
-        ready, _, _ = select.select([watched], [], [], 1.0)
-        if ready:
-            chunk = os.read(watched.fileno(), 4096)
-            assert chunk, f"exited early: {seen!r} {proc.wait()}"
-            seen += chunk
-    time.sleep(0.3)  # well inside the run
-    t0 = time.monotonic()
-    proc.send_signal(signal.SIGINT)
-    out, err = proc.communicate(timeout=30)
-    elapsed = time.monotonic() - t0
-    return proc.returncode, elapsed, err.decode()
+    try:
+        watched = proc.stdout if stream == "stdout" else proc.stderr
+        assert watched is not None
+        seen = b""
+        deadline = time.monotonic() + 120
+        while started.encode() not in seen:
+            assert time.monotonic() < deadline, seen
+            ready, _, _ = select.select([watched], [], [], 1.0)
+            if ready:
+                chunk = os.read(watched.fileno(), 4096)
+                assert chunk, f"exited early: {seen!r} {proc.wait()}"
+                seen += chunk
+        time.sleep(0.3)  # well inside the run
+        t0 = time.monotonic()
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=30)
+        elapsed = time.monotonic() - t0
+        return proc.returncode, elapsed, err.decode()
+    finally:
+        _kill(proc)
+
+
+def _kill(proc: subprocess.Popen) -> None:
+    """A run that did not stop is killed, so that a failing test leaves no process behind
+    (one left running for half an hour slows every later test)."""
+    if proc.poll() is None:
+        proc.kill()
+        proc.wait()
 
 
 def test_ctrl_c_stops_montecarlo_within_a_second(tmp_path: Path):
@@ -114,12 +125,15 @@ def test_ctrl_c_stops_quiet_montecarlo_and_keeps_an_old_file(tmp_path: Path):
         stderr=subprocess.PIPE,
         env=ENV,
     )
-    time.sleep(4.0)
-    assert proc.poll() is None
-    t0 = time.monotonic()
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=30)
-    elapsed = time.monotonic() - t0
+    try:
+        time.sleep(4.0)
+        assert proc.poll() is None
+        t0 = time.monotonic()
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=30)
+        elapsed = time.monotonic() - t0
+    finally:
+        _kill(proc)
     assert proc.returncode == 130 and elapsed < 1.0
     assert _one_error_line(err.decode()) == "mecanum-adrc: interrupted"
     assert js.read_text() == '{"old": true}\n' and _leftovers(tmp_path) == []
