@@ -2,47 +2,14 @@
 //! per thread, so that the test harness's own threads (output capture, timers) cannot make the
 //! test fail.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use adrc_core::{
     Controller, ControllerOptions, Disturbance, Gains, Integrator, ObserverKind, PaperPlant,
     PaperPlantConfig, Plant, Robot, Uncertainty, WheeledPlant, WheeledPlantConfig,
 };
 use nalgebra::Vector3;
 
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-/// One more allocation on this thread (`try_with`: never during the thread's teardown).
-fn count() {
-    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-/// Allocations made on this thread so far.
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+mod common;
+use common::allocations;
 
 #[test]
 fn controller_and_plant_steps_do_not_allocate() {

@@ -2,8 +2,6 @@
 //! speed under the voltage limit, the slip threshold, sensor statistics, validation, and no
 //! allocation per step. Every expected number is computed here from the model's equations.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::f64::consts::{SQRT_2, TAU};
 
 use adrc_core::{
@@ -13,42 +11,8 @@ use adrc_core::{
 };
 use nalgebra::Vector3;
 
-// ---------------------------------------------------------------------------------------------
-// A per-thread counting allocator: the tests of this file run in parallel, so only the
-// allocations of the thread under test are counted.
-
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count() {
-    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-// ---------------------------------------------------------------------------------------------
+mod common;
+use common::allocations;
 
 const DT: f64 = 1e-3;
 
