@@ -181,4 +181,8 @@ wraps! {
     crate::wheeled::PyContact => adrc_core::Contact, "a Contact";
     crate::wheeled::PySensors => adrc_core::Sensors, "a Sensors";
     crate::wheeled::PyMultipliers => adrc_core::Multipliers, "a Multipliers";
+    crate::wheeled::PyWheeledPlant => adrc_core::WheeledPlant, "a WheeledPlant";
+    crate::control::PyController => adrc_core::Controller, "a Controller";
+    crate::plant::PyDisturbance => adrc_core::Disturbance, "a Disturbance";
+    crate::plant::PyPaperPlant => adrc_core::PaperPlant, "a PaperPlant";
 }

@@ -7,7 +7,6 @@ use pyo3::prelude::*;
 
 use crate::args::{
     n, Count, Flag, Limit, Obj, PerAxis, PerAxisLimit, Real, Rows3, Rows3Any, Text, Vec3, Vec3Any,
-    Wraps,
 };
 use crate::convert::{array, array_n3, check_real_dtype, out3, real, write3};
 use crate::errors::{core, in_use};
@@ -18,14 +17,6 @@ use crate::types::{PyGains, PyRobot};
 #[derive(Clone)]
 pub struct PyController {
     pub inner: Controller,
-}
-
-impl Wraps for PyController {
-    type Inner = Controller;
-    const WHAT: &'static str = "a Controller";
-    fn inner(&self) -> &Controller {
-        &self.inner
-    }
 }
 
 // CPython allocates objects with 16-byte alignment; a pyclass holding an over-aligned type

@@ -8,7 +8,7 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::args::{n, Count, Flag, Obj, PerAxis, Real, Rows3, Text, Vec3, Wraps};
+use crate::args::{n, Count, Flag, Obj, PerAxis, Real, Rows3, Text, Vec3};
 use crate::baselines::ControllerArg;
 use crate::convert::{array, array_n3, type_name};
 use crate::errors::{core, in_use, type_error};
@@ -27,14 +27,6 @@ impl PyDisturbance {
     fn checked(inner: Disturbance) -> PyResult<Self> {
         core(inner.validate())?;
         Ok(Self { inner })
-    }
-}
-
-impl Wraps for PyDisturbance {
-    type Inner = Disturbance;
-    const WHAT: &'static str = "a Disturbance";
-    fn inner(&self) -> &Disturbance {
-        &self.inner
     }
 }
 
@@ -133,14 +125,6 @@ impl PyDisturbance {
 #[derive(Clone)]
 pub struct PyPaperPlant {
     pub inner: PaperPlant,
-}
-
-impl Wraps for PyPaperPlant {
-    type Inner = PaperPlant;
-    const WHAT: &'static str = "a PaperPlant";
-    fn inner(&self) -> &PaperPlant {
-        &self.inner
-    }
 }
 
 /// The methods every plant class shares (the core's `Plant` trait), plus the class's own.

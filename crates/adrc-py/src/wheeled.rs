@@ -8,10 +8,10 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::args::{n, Count, Flag, Obj, Real, Text, Vec4, Wraps};
+use crate::args::{n, Count, Flag, Obj, Real, Text, Vec4};
 use crate::convert::{array, count_or};
 use crate::errors::core;
-use crate::pickle::reduce_kw;
+use crate::pickle::{fields_repr_reduce, reduce_kw};
 use crate::plant::plant_class;
 use crate::types::PyRobot;
 use adrc_core::error::signal;
@@ -173,40 +173,20 @@ impl PyMotor {
     }
 
     fn __repr__(&self) -> String {
-        let m = &self.inner;
-        format!(
-            "Motor(resistance={}, torque_constant={}, back_emf_constant={}, gear_ratio={}, \
-             efficiency={}, coulomb_friction={}, viscous_friction={}, rotor_inertia={}, \
-             friction_smoothing={})",
-            m.resistance,
-            m.torque_constant,
-            m.back_emf_constant,
-            m.gear_ratio,
-            m.efficiency,
-            m.coulomb_friction,
-            m.viscous_friction,
-            m.rotor_inertia,
-            m.friction_smoothing
-        )
+        self.fields_repr()
     }
 
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, (), Bound<'py, PyAny>)> {
-        let m = slf.get().inner;
-        let kw = PyDict::new(slf.py());
-        kw.set_item("resistance", m.resistance)?;
-        kw.set_item("torque_constant", m.torque_constant)?;
-        kw.set_item("back_emf_constant", m.back_emf_constant)?;
-        kw.set_item("gear_ratio", m.gear_ratio)?;
-        kw.set_item("efficiency", m.efficiency)?;
-        kw.set_item("coulomb_friction", m.coulomb_friction)?;
-        kw.set_item("viscous_friction", m.viscous_friction)?;
-        kw.set_item("rotor_inertia", m.rotor_inertia)?;
-        kw.set_item("friction_smoothing", m.friction_smoothing)?;
-        reduce_kw(slf, kw)
+        Self::fields_reduce(slf)
     }
 }
+
+fields_repr_reduce!(PyMotor, "Motor";
+    resistance, torque_constant, back_emf_constant, gear_ratio, efficiency, coulomb_friction,
+    viscous_friction, rotor_inertia, friction_smoothing,
+);
 
 /// Wheel-ground contact parameters.
 #[pyclass(name = "Contact", module = "mecanum_adrc._core", frozen)]
@@ -322,44 +302,20 @@ impl PyContact {
     }
 
     fn __repr__(&self) -> String {
-        let c = &self.inner;
-        format!(
-            "Contact(friction={}, slip_velocity={}, roller_damping={}, gravity={}, \
-             rolling_resistance={}, roller_resistance={}, breakaway={}, stribeck_velocity={}, \
-             presliding={}, rollers={}, ripple={})",
-            c.friction,
-            c.slip_velocity,
-            c.roller_damping,
-            c.gravity,
-            c.rolling_resistance,
-            c.roller_resistance,
-            c.breakaway,
-            c.stribeck_velocity,
-            c.presliding,
-            c.rollers,
-            c.ripple
-        )
+        self.fields_repr()
     }
 
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, (), Bound<'py, PyAny>)> {
-        let c = slf.get().inner;
-        let kw = PyDict::new(slf.py());
-        kw.set_item("friction", c.friction)?;
-        kw.set_item("slip_velocity", c.slip_velocity)?;
-        kw.set_item("roller_damping", c.roller_damping)?;
-        kw.set_item("gravity", c.gravity)?;
-        kw.set_item("rolling_resistance", c.rolling_resistance)?;
-        kw.set_item("roller_resistance", c.roller_resistance)?;
-        kw.set_item("breakaway", c.breakaway)?;
-        kw.set_item("stribeck_velocity", c.stribeck_velocity)?;
-        kw.set_item("presliding", c.presliding)?;
-        kw.set_item("rollers", c.rollers)?;
-        kw.set_item("ripple", c.ripple)?;
-        reduce_kw(slf, kw)
+        Self::fields_reduce(slf)
     }
 }
+
+fields_repr_reduce!(PyContact, "Contact";
+    friction, slip_velocity, roller_damping, gravity, rolling_resistance, roller_resistance,
+    breakaway, stribeck_velocity, presliding, rollers, ripple,
+);
 
 /// Sensor configuration.
 #[pyclass(name = "Sensors", module = "mecanum_adrc._core", frozen)]
@@ -612,45 +568,26 @@ impl PyMultipliers {
     }
 
     fn __repr__(&self) -> String {
-        let m = &self.inner;
-        format!("Multipliers(mass={}, yaw_inertia={}, wheel_inertia={}, rotor_inertia={}, contact_friction={}, roller_damping={}, resistance={}, torque_constant={}, back_emf_constant={}, motor_friction={}, efficiency={}, rolling_resistance={}, ripple={})", m.mass, m.yaw_inertia, m.wheel_inertia, m.rotor_inertia, m.contact_friction, m.roller_damping, m.resistance, m.torque_constant, m.back_emf_constant, m.motor_friction, m.efficiency, m.rolling_resistance, m.ripple)
+        self.fields_repr()
     }
 
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, (), Bound<'py, PyAny>)> {
-        let m = slf.get().inner;
-        let kw = PyDict::new(slf.py());
-        kw.set_item("mass", m.mass)?;
-        kw.set_item("yaw_inertia", m.yaw_inertia)?;
-        kw.set_item("wheel_inertia", m.wheel_inertia)?;
-        kw.set_item("rotor_inertia", m.rotor_inertia)?;
-        kw.set_item("contact_friction", m.contact_friction)?;
-        kw.set_item("roller_damping", m.roller_damping)?;
-        kw.set_item("resistance", m.resistance)?;
-        kw.set_item("torque_constant", m.torque_constant)?;
-        kw.set_item("back_emf_constant", m.back_emf_constant)?;
-        kw.set_item("motor_friction", m.motor_friction)?;
-        kw.set_item("efficiency", m.efficiency)?;
-        kw.set_item("rolling_resistance", m.rolling_resistance)?;
-        kw.set_item("ripple", m.ripple)?;
-        reduce_kw(slf, kw)
+        Self::fields_reduce(slf)
     }
 }
+
+fields_repr_reduce!(PyMultipliers, "Multipliers";
+    mass, yaw_inertia, wheel_inertia, rotor_inertia, contact_friction, roller_damping, resistance,
+    torque_constant, back_emf_constant, motor_friction, efficiency, rolling_resistance, ripple,
+);
 
 /// The wheel-level plant (docs/plant.md).
 #[pyclass(name = "WheeledPlant", module = "mecanum_adrc._core")]
 #[derive(Clone)]
 pub struct PyWheeledPlant {
     pub inner: WheeledPlant,
-}
-
-impl Wraps for PyWheeledPlant {
-    type Inner = WheeledPlant;
-    const WHAT: &'static str = "a WheeledPlant";
-    fn inner(&self) -> &WheeledPlant {
-        &self.inner
-    }
 }
 
 fn arr4<'py>(py: Python<'py>, v: &[f64; 4]) -> Bound<'py, PyArray1<f64>> {
