@@ -7,6 +7,19 @@ use crate::model::{Robot, Uncertainty};
 use crate::plant::{Disturbance, PaperPlantConfig, WheeledPlantConfig};
 use crate::rng::Rng;
 
+/// A relative half-width: finite, in [0, 1).
+fn half_width(name: &'static str, v: f64) -> Result<()> {
+    non_negative(name, v)?;
+    if v >= 1.0 {
+        return Err(AdrcError::OutOfRange {
+            name,
+            expected: "a relative half-width in [0, 1)".into(),
+            value: v,
+        });
+    }
+    Ok(())
+}
+
 /// How the paper's plant is randomized per trial (uniform draws; relative half-widths).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Randomization {
@@ -51,14 +64,7 @@ impl Randomization {
             ("motor", motor),
         ];
         for (name, v) in widths {
-            non_negative(name, v)?;
-            if v >= 1.0 {
-                return Err(AdrcError::OutOfRange {
-                    name,
-                    expected: "a relative half-width in [0, 1)".into(),
-                    value: v,
-                });
-            }
+            half_width(name, v)?;
         }
         each3("disturbance", disturbance, non_negative)?;
         each3("noise", noise, non_negative)?;
@@ -85,16 +91,8 @@ impl Randomization {
     /// # Errors
     /// [`AdrcError`] naming `rolling` or `ripple`.
     pub fn with_rolling(mut self, rolling: f64, ripple: f64) -> Result<Self> {
-        for (name, v) in [("rolling", rolling), ("ripple", ripple)] {
-            non_negative(name, v)?;
-            if v >= 1.0 {
-                return Err(AdrcError::OutOfRange {
-                    name,
-                    expected: "a relative half-width in [0, 1)".into(),
-                    value: v,
-                });
-            }
-        }
+        half_width("rolling", rolling)?;
+        half_width("ripple", ripple)?;
         self.rolling = rolling;
         self.ripple = ripple;
         Ok(self)
