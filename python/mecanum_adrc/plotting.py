@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -26,6 +26,7 @@ from .experiments import ComparisonResult, ProfileRun
 from .labels import LABELS
 
 if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
 __all__ = [
@@ -103,55 +104,64 @@ def save_figure(fig: Figure, path: str | os.PathLike[str]) -> Path:
 # --------------------------------------------------------------------------------------------
 
 
-def response_figure(run: ProfileRun, *, title: str) -> Figure:
-    """Response vs reference for x, y, theta of one run (the paper's Figs. 4-6)."""
-    res = run.result
-    fig = _figure(figsize=(7.5, 7.0), layout="constrained")
+def _stacked_figure(
+    title: str,
+    ylabels: Sequence[str],
+    draw: Callable[[int, Axes], None],
+    *,
+    figsize: tuple[float, float] = (7.5, 7.0),
+    **legend: Any,
+) -> Figure:
+    """Three rows of axes over a shared time axis: ``draw(i, ax)`` fills row ``i``, labelled
+    ``ylabels[i]`` and gridded; a legend on the first row when ``legend`` options are given."""
+    fig = _figure(figsize=figsize, layout="constrained")
     axes = fig.subplots(3, 1, sharex=True)
     for i, ax in enumerate(axes):
-        ax.plot(res.time, res.pos_ref[:, i], "--", color="tab:gray", label="reference")
-        ax.plot(res.time, res.pose[:, i], color="tab:blue", label="robot")
-        ax.set_ylabel(_UNITS[i])
+        draw(i, ax)
+        ax.set_ylabel(ylabels[i])
         ax.grid(True, alpha=0.3)
-    axes[0].legend(loc="best")
+    if legend:
+        axes[0].legend(**legend)
     axes[-1].set_xlabel("time (s)")
     fig.suptitle(title)
     return fig
+
+
+def response_figure(run: ProfileRun, *, title: str) -> Figure:
+    """Response vs reference for x, y, theta of one run (the paper's Figs. 4-6)."""
+    res = run.result
+
+    def draw(i: int, ax: Axes) -> None:
+        ax.plot(res.time, res.pos_ref[:, i], "--", color="tab:gray", label="reference")
+        ax.plot(res.time, res.pose[:, i], color="tab:blue", label="robot")
+
+    return _stacked_figure(title, _UNITS, draw, loc="best")
 
 
 def error_figure(run: ProfileRun, *, title: str) -> Figure:
     """Tracking error pose - reference of one run (the paper's Fig. 7)."""
     res = run.result
     err = res.pose - res.pos_ref
-    fig = _figure(figsize=(7.5, 7.0), layout="constrained")
-    axes = fig.subplots(3, 1, sharex=True)
-    for i, ax in enumerate(axes):
+
+    def draw(i: int, ax: Axes) -> None:
         ax.plot(res.time, err[:, i], color="tab:red")
         ax.axhline(0.0, color="k", lw=0.6)
-        ax.set_ylabel(_ERRORS[i])
-        ax.grid(True, alpha=0.3)
         ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 3))
-    axes[-1].set_xlabel("time (s)")
-    fig.suptitle(title)
-    return fig
+
+    return _stacked_figure(title, _ERRORS, draw)
 
 
 def disturbance_figure(run: ProfileRun, *, title: str) -> Figure:
     """The observer's disturbance estimate ``gamma_hat`` against the true lumped disturbance
     ``gamma`` (eq. 9) of one run, per axis (N, N, N m)."""
     res = run.result
-    fig = _figure(figsize=(7.5, 7.0), layout="constrained")
-    axes = fig.subplots(3, 1, sharex=True)
-    names = ("Gamma_x (N)", "Gamma_y (N)", "Gamma_theta (N m)")
-    for i, ax in enumerate(axes):
+
+    def draw(i: int, ax: Axes) -> None:
         ax.plot(res.time, res.gamma[:, i], color="k", lw=1.2, label="true gamma")
         ax.plot(res.time, res.gamma_hat[:, i], "--", color="tab:orange", label="estimate")
-        ax.set_ylabel(names[i])
-        ax.grid(True, alpha=0.3)
-    axes[0].legend(loc="best")
-    axes[-1].set_xlabel("time (s)")
-    fig.suptitle(title)
-    return fig
+
+    names = ("Gamma_x (N)", "Gamma_y (N)", "Gamma_theta (N m)")
+    return _stacked_figure(title, names, draw, loc="best")
 
 
 def wheels_figure(run: ProfileRun, *, title: str) -> Figure | None:
@@ -163,22 +173,17 @@ def wheels_figure(run: ProfileRun, *, title: str) -> Figure | None:
         return None
     motor = _core.Motor()
     gain = motor.efficiency * motor.gear_ratio * motor.torque_constant
-    fig = _figure(figsize=(7.5, 7.5), layout="constrained")
-    axes = fig.subplots(3, 1, sharex=True)
-    rows = (
-        (gain * res.wheel_current, "torque at wheel (N m)"),
-        (res.wheel_current, "current (A)"),
-        (res.wheel_voltage, "voltage (V)"),
-    )
-    for ax, (data, label) in zip(axes, rows, strict=True):
+    rows = (gain * res.wheel_current, res.wheel_current, res.wheel_voltage)
+
+    def draw(i: int, ax: Axes) -> None:
+        data = rows[i]
         for w in range(data.shape[1]):
             ax.plot(res.time, data[:, w], lw=1.0, label=_WHEELS[w])
-        ax.set_ylabel(label)
-        ax.grid(True, alpha=0.3)
-    axes[0].legend(loc="best", fontsize="small", ncol=2)
-    axes[-1].set_xlabel("time (s)")
-    fig.suptitle(title)
-    return fig
+
+    labels = ("torque at wheel (N m)", "current (A)", "voltage (V)")
+    return _stacked_figure(
+        title, labels, draw, figsize=(7.5, 7.5), loc="best", fontsize="small", ncol=2
+    )
 
 
 def plot_response(run: ProfileRun, path: str | os.PathLike[str], *, title: str) -> Path:
