@@ -77,9 +77,7 @@ def _parser() -> argparse.ArgumentParser:
         "paper's Tables 2 (overshoot) and 3 (RMSE) with the simulated values and the extra "
         "metrics, write the figures and optionally the numbers as JSON.",
     )
-    c.add_argument("--config", type=Path, help="TOML file with robot, gains and options")
-    c.add_argument("--plant", choices=PLANTS, help="plant model (default from the config)")
-    c.add_argument("--sensors", choices=SENSORS, help="sensor set of the wheeled plant")
+    _model_arguments(c)
     c.add_argument(
         "--shaping",
         type=float,
@@ -146,9 +144,7 @@ def _parser() -> argparse.ArgumentParser:
         description="Run seeded randomized trials (mass, inertia, friction, disturbance, sensor "
         "noise) per profile in parallel, print statistics, optionally write a plot and JSON.",
     )
-    m.add_argument("--config", type=Path, help="TOML file with robot, gains and options")
-    m.add_argument("--plant", choices=PLANTS, help="plant model (default from the config)")
-    m.add_argument("--sensors", choices=SENSORS, help="sensor set of the wheeled plant")
+    _model_arguments(m)
     m.add_argument("--motor", type=float, default=0.1, help="relative R, Kt, Ke half-width")
     m.add_argument("--trials", type=int, default=1000, help="trials per profile (default 1000)")
     m.add_argument("--seed", type=int, default=0, help="seed of the run (default 0)")
@@ -431,6 +427,13 @@ def _compare(args: argparse.Namespace) -> int:
         return plot_controllers(results, args.out, fmt=args.format)
 
     return _finish(args, t0, "figures", plot)
+
+
+def _model_arguments(p: argparse.ArgumentParser) -> None:
+    """``--config``, ``--plant`` and ``--sensors``: the model a run uses (compare, montecarlo)."""
+    p.add_argument("--config", type=Path, help="TOML file with robot, gains and options")
+    p.add_argument("--plant", choices=PLANTS, help="plant model (default from the config)")
+    p.add_argument("--sensors", choices=SENSORS, help="sensor set of the wheeled plant")
 
 
 def _controller_argument(p: argparse.ArgumentParser) -> None:
