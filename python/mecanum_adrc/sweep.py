@@ -39,6 +39,7 @@ import numpy as np
 
 from . import _core, _validate
 from ._dask import client_for, run_tasks
+from ._io import strict_dumps
 from ._sweep_design import FIELDS, Design, apply_point, design_from_dict, load_design
 from .config import from_dict
 from .exceptions import InvalidParameterError
@@ -279,7 +280,7 @@ class SweepResult:
             "design": self.design.to_dict(),
             "points": self.summary(),
         }
-        return json.dumps(_null(doc), indent=2)
+        return strict_dumps(doc)
 
     def format_summary(self, columns: tuple[str, ...] = ("rmse_x", "overshoot_pct_x")) -> str:
         """A text table: one line per point, its parameters, failures, and ``mean [p5, p50,
@@ -305,16 +306,6 @@ def _cell(v: Any) -> str:
     if isinstance(v, float):
         return f"{v:.4g}" if math.isfinite(v) else "-"
     return str(v)
-
-
-def _null(v: Any) -> Any:
-    if isinstance(v, dict):
-        return {k: _null(x) for k, x in v.items()}
-    if isinstance(v, list):
-        return [_null(x) for x in v]
-    if isinstance(v, float) and not math.isfinite(v):
-        return None
-    return v
 
 
 def read_results(path: str | os.PathLike[str]) -> tuple[Any, dict[str, Any]]:
