@@ -35,7 +35,6 @@ import argparse
 import dataclasses
 import json
 import math
-import re
 import sys
 from collections.abc import Mapping
 from pathlib import Path
@@ -48,6 +47,11 @@ from mecanum_adrc import _core, metrics
 from mecanum_adrc._build import make_plant, make_reference
 from mecanum_adrc.config import Config, load_config
 from mecanum_adrc.montecarlo import Randomization, monte_carlo
+from mecanum_adrc.simulation import ClippedWheelTorques, PlantWrapper
+
+# The number formatting and the marker handling of the other generated tables of the page.
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from experiment_tables import committed_table, fmt, replace_table  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 DOC = ROOT / "docs" / "experiment.md"
@@ -86,29 +90,7 @@ ROW_TITLE = {
 }
 
 
-class _Wrapper:
-    """Delegates the PlantProtocol members to ``inner``."""
-
-    def __init__(self, inner: Any) -> None:
-        self.inner = inner
-
-    dt = property(lambda self: self.inner.dt)
-    time = property(lambda self: self.inner.time)
-    pose = property(lambda self: self.inner.pose)
-    velocity = property(lambda self: self.inner.velocity)
-
-    def reset(self, q0: Any, v0: Any) -> None:
-        self.inner.reset(q0, v0)
-
-    def measure(self) -> np.ndarray:
-        return np.asarray(self.inner.measure(), dtype=float)
-
-    def advance(self, tau: Any) -> np.ndarray:
-        out = self.inner.advance(tau)
-        return np.asarray(tau if out is None else out, dtype=float)
-
-
-class NoisyDelayed(_Wrapper):
+class NoisyDelayed(PlantWrapper):
     """A plant whose measurement is its true pose ``delay`` periods earlier plus Gaussian noise
     of standard deviation ``sigma`` (m, m, rad), seeded: for the paper plant, which has no
     sensor model."""
@@ -133,21 +115,6 @@ class NoisyDelayed(_Wrapper):
         return self.line[-1] + self.sigma * self.rng.normal(size=3)
 
 
-class Clipped(_Wrapper):
-    """Wheel torques clipped one by one at +-limit (N m) at the true heading; ``advance``
-    returns the generalized force actually applied (fed back by ``anti_windup=True``)."""
-
-    def __init__(self, inner: Any, limit: float) -> None:
-        super().__init__(inner)
-        self.limit = limit
-        self.kin = ma.Kinematics()
-
-    def advance(self, tau: Any) -> np.ndarray:
-        theta = self.inner.pose[2]
-        w = np.clip(self.kin.wheel_torques(tau, theta), -self.limit, self.limit)
-        return super().advance(self.kin.generalized_force(w, theta))
-
-
 def noisy_sensors() -> ma.Sensors:
     """The noisy row's sensor set of the wheeled and MuJoCo plants: an external tracker with
     50 um noise, an IMU with 0.5 mrad noise and no bias, fine encoders, a 2-period delay."""
@@ -165,7 +132,7 @@ def _plant(kind: str, cfg: Config, row: str) -> Any:
         inner = make_plant(
             kind, cfg, **({} if kind == "paper" else {"sensors": ma.Sensors.ideal()})
         )
-        return Clipped(inner, TORQUE_LIMIT)
+        return ClippedWheelTorques(inner, TORQUE_LIMIT)
     if kind == "paper":
         plant = make_plant(kind, cfg)
         return NoisyDelayed(plant, NOISE, DELAY) if row == "noisy" else plant
@@ -320,18 +287,6 @@ def verdicts(results: Mapping[str, Mapping[str, Mapping[str, float]]]) -> list[d
     return lines
 
 
-def fmt(x: float) -> str:
-    """Three significant digits; exponent form below 0.01; 0 as ``0``."""
-    if not math.isfinite(x):
-        return "-"
-    if x == 0.0:
-        return "0"
-    if abs(x) < 1e-2:
-        m, e = f"{x:.2e}".split("e")
-        return f"{m}e{int(e)}"
-    return f"{x:.3g}"
-
-
 def table(results: Mapping[str, Mapping[str, Mapping[str, float]]]) -> str:
     """The markdown table of :func:`verdicts`."""
     head = "| row | plant | quantity | measured | target | pass |\n|---|---|---|---|---|---|"
@@ -343,23 +298,14 @@ def table(results: Mapping[str, Mapping[str, Mapping[str, float]]]) -> str:
     return "\n".join([head, *rows])
 
 
-def _block() -> re.Pattern[str]:
-    return re.compile(
-        rf"(<!-- BEGIN GENERATED {NAME} -->\n)(.*?)(<!-- END GENERATED {NAME} -->)", re.S
-    )
-
-
 def committed(text: str) -> str:
     """The table between the markers of the page ``text``."""
-    m = _block().search(text)
-    if m is None:
-        raise ValueError(f"docs/experiment.md: no markers for the table {NAME!r}")
-    return m.group(2).rstrip("\n")
+    return committed_table(text, NAME)
 
 
 def replace(text: str, new: str) -> str:
-    committed(text)
-    return _block().sub(lambda m: m.group(1) + new + "\n" + m.group(3), text)
+    """``text`` with the table between its markers replaced by ``new``."""
+    return replace_table(text, NAME, new)
 
 
 def main(argv: list[str] | None = None) -> int:

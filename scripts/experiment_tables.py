@@ -179,22 +179,30 @@ def generate(docs: Mapping[str, Mapping[str, Any]] | None = None) -> dict[str, s
     return {n: f(docs[n] if n in docs else compare_json(n)) for n, f in TABLES.items()}
 
 
+def committed_table(text: str, name: str) -> str:
+    """The table ``name`` between its markers in the page ``text``."""
+    m = _block(name).search(text)
+    if m is None:
+        raise ValueError(f"docs/experiment.md: no markers for the table {name!r}")
+    return m.group(2).rstrip("\n")
+
+
+def replace_table(text: str, name: str, table: str) -> str:
+    """``text`` with the table ``name`` between its markers replaced by ``table``."""
+    committed_table(text, name)  # the markers are there
+    return _block(name).sub(lambda m: m.group(1) + table + "\n" + m.group(3), text)
+
+
 def committed(text: str) -> dict[str, str]:
     """The tables between the markers of the page ``text``."""
-    out = {}
-    for name in TABLES:
-        m = _block(name).search(text)
-        if m is None:
-            raise ValueError(f"docs/experiment.md: no markers for the table {name!r}")
-        out[name] = m.group(2).rstrip("\n")
-    return out
+    return {name: committed_table(text, name) for name in TABLES}
 
 
 def replace(text: str, tables: Mapping[str, str]) -> str:
     """``text`` with each table between its markers replaced."""
+    committed(text)  # every marker is there
     for name, table in tables.items():
-        committed(text)  # every marker is there
-        text = _block(name).sub(lambda m, t=table: m.group(1) + t + "\n" + m.group(3), text)
+        text = replace_table(text, name, table)
     return text
 
 

@@ -27,10 +27,10 @@ from test_agreement import (
     trajectories,
     triple,
 )
-from wrappers import PlantWrapper
 
 import mecanum_adrc as ma
 from mecanum_adrc import _core, profiles
+from mecanum_adrc.simulation import PlantWrapper
 
 STATE = ("tau", "x1_hat", "x2_hat", "disturbance")
 

@@ -28,10 +28,10 @@ from test_agreement import (
     trajectories,
     triple,
 )
-from wrappers import PlantWrapper
 
 import mecanum_adrc as ma
 from mecanum_adrc import profiles
+from mecanum_adrc.simulation import PlantWrapper
 
 GAINS = ma.Gains.from_bandwidth(20.0, 1.0, cutoff=200.0)
 

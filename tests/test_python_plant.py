@@ -233,3 +233,28 @@ def test_the_package_imports_without_mujoco_and_the_plant_says_what_to_install()
     )
     env = {**os.environ, "PYTHONPATH": PACKAGE_ROOT}
     subprocess.run([sys.executable, "-c", code], check=True, env=env)
+
+
+def test_clipped_wheel_torques_deliver_the_clipped_force() -> None:
+    """Below the limit the force passes unchanged; above it every wheel torque is clipped at
+    +-limit and the delivered force is the one those clipped torques make (eqs. 1-2 through
+    Kinematics; not the force whose minimum-norm allocation is clipped: four wheels, three
+    axes); a limit that is not finite and positive is refused."""
+    from mecanum_adrc import InvalidParameterError, Kinematics, PaperPlant
+    from mecanum_adrc.simulation import ClippedWheelTorques, PlantWrapper
+
+    kin = Kinematics()
+    plant = ClippedWheelTorques(PaperPlant(), 0.1)
+    assert isinstance(plant, PlantWrapper) and isinstance(plant, PlantProtocol)
+    plant.reset([0.0, 0.0, 0.3], [0.0, 0.0, 0.0])
+    small = kin.generalized_force([0.05, -0.02, 0.01, 0.03], 0.3)
+    np.testing.assert_allclose(plant.advance(small), small, rtol=1e-12, atol=1e-15)
+    theta = plant.pose[2]
+    big = np.array([40.0, -10.0, 1.0])
+    delivered = plant.advance(big)
+    wheels = np.clip(kin.wheel_torques(big, theta), -0.1, 0.1)
+    np.testing.assert_allclose(delivered, kin.generalized_force(wheels, theta), rtol=1e-12)
+    assert np.abs(wheels).max() == 0.1 and not np.allclose(delivered, big)  # it clipped
+    for bad in (0.0, -1.0, float("nan"), float("inf")):
+        with pytest.raises(InvalidParameterError, match="limit"):
+            ClippedWheelTorques(PaperPlant(), bad)

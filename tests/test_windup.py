@@ -13,9 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from wrappers import PlantWrapper
 
 import mecanum_adrc as ma
+from mecanum_adrc.simulation import ClippedWheelTorques
 
 GAINS = ma.Gains.from_bandwidth(20.0, 1.0, cutoff=200.0)
 #: The wheeled plant's motor at its 12 V battery: stall torque 1.5 N m (MotorDatasheet).
@@ -23,20 +23,6 @@ LIMIT = ma.Motor().stall_wheel_torque(12.0)
 KIN = ma.Kinematics()
 M = ma.Robot().inertia
 GOAL = np.array([0.5, 0.5, 0.0])
-
-
-class Clipped(PlantWrapper):
-    """A plant whose wheel torques are clipped one by one at +-limit (N m), at the true
-    heading: the naive saturation. ``advance`` returns the force actually applied."""
-
-    def __init__(self, inner, limit: float) -> None:
-        super().__init__(inner)
-        self.limit = limit
-
-    def advance(self, tau):
-        theta = self.inner.pose[2]
-        w = np.clip(KIN.wheel_torques(tau, theta), -self.limit, self.limit)
-        return super().advance(KIN.generalized_force(w, theta))
 
 
 def saturated_step(plant, **kw) -> tuple[float, float]:
@@ -126,9 +112,9 @@ def test_saturated_step_on_the_wheeled_plant(vb):
     torque clip binding rather than the battery) it overshoots by more than 10 %."""
     a = wheeled(vb).slip_acceleration / 2.0
     kw = {"torque_limit": LIMIT, "braking": (a, a, 1e3)}
-    over, final = saturated_step(Clipped(wheeled(vb), LIMIT), **kw)
+    over, final = saturated_step(ClippedWheelTorques(wheeled(vb), LIMIT), **kw)
     assert over <= 0.01 and final <= 1e-4, (over, final)
-    plain_over, plain_final = saturated_step(Clipped(wheeled(vb), LIMIT))
+    plain_over, plain_final = saturated_step(ClippedWheelTorques(wheeled(vb), LIMIT))
     assert plain_final <= 1e-4  # it settles, eventually
     if vb == 48.0:
         assert plain_over > 0.10, plain_over
@@ -144,7 +130,9 @@ def test_saturated_step_on_the_wheeled_plant(vb):
 def test_saturated_step_on_the_paper_plant(kw):
     """The paper plant (no traction limit) with clipped wheel torques: the torque limit alone,
     overshoot <= 1 % and final error <= 0.1 mm."""
-    over, final = saturated_step(Clipped(ma.PaperPlant(**kw), LIMIT), torque_limit=LIMIT)
+    over, final = saturated_step(
+        ClippedWheelTorques(ma.PaperPlant(**kw), LIMIT), torque_limit=LIMIT
+    )
     assert over <= 0.01 and final <= 1e-4, (over, final)
 
 

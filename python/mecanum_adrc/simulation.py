@@ -22,7 +22,7 @@ from . import _core, _validate, logs
 from .exceptions import InvalidParameterError
 from .profiles import Profile, ProfileSample, grid
 
-__all__ = ["PlantProtocol", "SimulationResult", "simulate"]
+__all__ = ["ClippedWheelTorques", "PlantProtocol", "PlantWrapper", "SimulationResult", "simulate"]
 
 Array = NDArray[np.float64]
 
@@ -151,6 +151,59 @@ class PlantProtocol(Protocol):
     def measure(self) -> Any:
         """The pose measurement now (m, m, rad): the true pose for an exact sensor."""
         ...
+
+
+class PlantWrapper:
+    """A :class:`PlantProtocol` plant around another one (a core plant or a wrapper): every
+    member delegates to ``inner``; a subclass overrides what it changes (the measurement, the
+    force delivered). The base for sensor or actuator models written in Python on top of the
+    core's physics."""
+
+    def __init__(self, inner: Any) -> None:
+        self.inner = inner
+
+    dt = property(lambda self: self.inner.dt, doc="Control period (s).")
+    time = property(lambda self: self.inner.time, doc="Time since the last reset (s).")
+    pose = property(lambda self: self.inner.pose, doc="True pose (m, m, rad).")
+    velocity = property(lambda self: self.inner.velocity, doc="True velocity (m/s, m/s, rad/s).")
+
+    def reset(self, q0: Any, v0: Any) -> None:
+        """Reset ``inner`` at pose ``q0`` (m, m, rad), velocity ``v0`` (m/s, m/s, rad/s)."""
+        self.inner.reset(q0, v0)
+
+    def measure(self) -> Array:
+        """``inner``'s measurement (m, m, rad)."""
+        return np.asarray(self.inner.measure(), dtype=float)
+
+    def advance(self, tau: Any) -> Array:
+        """One period of ``inner`` under ``tau`` (N, N, N m); the force it delivered."""
+        out = self.inner.advance(tau)
+        return np.asarray(tau if out is None else out, dtype=float)
+
+    def lumped_disturbance(self, tau: Any) -> Array:
+        """``inner``'s Gamma of eq. 9 under ``tau`` (N, N, N m)."""
+        return np.asarray(self.inner.lumped_disturbance(tau), dtype=float)
+
+
+class ClippedWheelTorques(PlantWrapper):
+    """Wheel torques clipped one by one at +-``limit`` (N m), at the true heading: the naive
+    actuator saturation (docs/model.md section 6.2). ``advance`` turns ``tau`` into the four
+    wheel torques with ``inner``'s robot (the paper's if it has none), clips them and delivers
+    the generalized force they make, which it returns (fed back by
+    ``simulate(..., anti_windup=True)``)."""
+
+    def __init__(self, inner: Any, limit: float) -> None:
+        super().__init__(inner)
+        self.limit = _validate.positive(limit, "limit", "N m")
+        robot = getattr(inner, "robot", None)
+        self.kinematics = _core.Kinematics(robot if isinstance(robot, _core.Robot) else None)
+
+    def advance(self, tau: Any) -> Array:
+        """One period with the clipped wheel torques; the generalized force delivered."""
+        theta = float(self.inner.pose[2])
+        kin = self.kinematics
+        w = np.clip(kin.wheel_torques(tau, theta), -self.limit, self.limit)
+        return super().advance(kin.generalized_force(w, theta))
 
 
 _CORE_PLANTS = (_core.PaperPlant, _core.WheeledPlant)
