@@ -164,7 +164,7 @@ impl Controller {
         self.gains = gains;
         self.coeffs = coeffs;
         let w = &self.windup;
-        self.windup = Windup::new(&self.robot, &gains.k1, &gains.k2, w.limit, w.declared);
+        self.windup = Windup::new(&self.robot, &gains.k1, &gains.k2, w.limit(), w.declared());
         self.state.yf = lanes(&z);
         self.sync_prediction();
         Ok(())
@@ -524,7 +524,7 @@ impl Controller {
     }
     /// Per-wheel torque limit known to the controller (N m; infinite: none).
     pub fn torque_limit(&self) -> f64 {
-        self.windup.limit
+        self.windup.limit()
     }
     /// The braking deceleration per axis that the torque limit allows the conditioning
     /// (m/s², m/s², rad/s²; section 6.2).

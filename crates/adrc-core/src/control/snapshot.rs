@@ -134,10 +134,10 @@ impl Controller {
         }
         push_lanes(&mut out, &self.delay.q);
         push_lanes(&mut out, &self.delay.v);
-        out.push(self.windup.limit);
+        out.push(self.windup.limit());
         push(
             &mut out,
-            &self.windup.declared.unwrap_or(Vector3::repeat(f64::NAN)),
+            &self.windup.declared().unwrap_or(Vector3::repeat(f64::NAN)),
         );
         out
     }

@@ -57,9 +57,9 @@ pub fn braking(b: [f64; 3]) -> Result<Vector3<f64>> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Windup {
     /// Per-wheel torque limit (N m); infinite: off.
-    pub limit: f64,
+    limit: f64,
     /// The declared available deceleration (m/s², m/s², rad/s²), if any.
-    pub declared: Option<Vector3<f64>>,
+    declared: Option<Vector3<f64>>,
     kin: Kinematics,
     /// Braking deceleration per axis (m/s², m/s², rad/s²).
     brake: Lanes,
@@ -67,7 +67,8 @@ pub(super) struct Windup {
     /// `M sign(e) max(0, K1 |e| - K2 sqrt(2 a_b |e|))`.
     mk1: Lanes,
     mk2s: Lanes,
-    /// A finite limit or a deceleration is set (cached: tested on every step).
+    /// A finite limit or a deceleration is set: `limit` and `declared` are fixed at
+    /// construction (private), so this is computed once and tested on every step.
     on: bool,
 }
 
@@ -116,7 +117,18 @@ impl Windup {
         self.on
     }
 
-    /// The braking deceleration per axis (m/s², m/s², rad/s²).
+    /// Per-wheel torque limit (N m); infinite: off.
+    pub(super) fn limit(&self) -> f64 {
+        self.limit
+    }
+
+    /// The declared available deceleration (m/s², m/s², rad/s²), if any.
+    #[inline]
+    pub(super) fn declared(&self) -> Option<Vector3<f64>> {
+        self.declared
+    }
+
+    /// Braking deceleration per axis (m/s², m/s², rad/s²).
     pub(super) fn braking(&self) -> Vector3<f64> {
         Vector3::new(self.brake[0], self.brake[1], self.brake[2])
     }
