@@ -10,21 +10,13 @@ asserted where it is met: with the exact pose, with row (b)'s declared tracker, 
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import pytest
+from paths import load_script
 
 import mecanum_adrc as ma
 from mecanum_adrc.config import load_config
 
-_SCRIPT = Path(__file__).resolve().parent.parent / "scripts" / "acceptance.py"
-_spec = importlib.util.spec_from_file_location("acceptance", _SCRIPT)
-assert _spec is not None and _spec.loader is not None
-acceptance = importlib.util.module_from_spec(_spec)
-sys.modules["acceptance"] = acceptance
-_spec.loader.exec_module(acceptance)
+acceptance = load_script("acceptance")
 
 CFG = load_config(acceptance.CANDIDATE)
 ROWS = ("ideal", "noisy", "saturated")

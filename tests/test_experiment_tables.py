@@ -3,19 +3,12 @@ generated: regenerate them and compare."""
 
 from __future__ import annotations
 
-import importlib.util
 import json
-import sys
-from pathlib import Path
 
 import pytest
+from paths import load_script
 
-_SCRIPT = Path(__file__).resolve().parent.parent / "scripts" / "experiment_tables.py"
-_spec = importlib.util.spec_from_file_location("experiment_tables", _SCRIPT)
-assert _spec is not None and _spec.loader is not None
-tables = importlib.util.module_from_spec(_spec)
-sys.modules["experiment_tables"] = tables
-_spec.loader.exec_module(tables)
+tables = load_script("experiment_tables")
 
 
 @pytest.mark.parametrize("name", ["wheeled", "paper", "shaping"])
