@@ -6,6 +6,7 @@ the progress bar on a terminal and in a log, and the install without matplotlib.
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import os
 import pty
@@ -141,10 +142,13 @@ def test_ctrl_c_stops_quiet_montecarlo_and_keeps_an_old_file(tmp_path: Path):
 
 def test_ctrl_c_stops_compare_within_a_second(tmp_path: Path):
     js = tmp_path / "c.json"
-    # a long move on the MuJoCo plant (100 s at 1 ms, about half a millisecond per period): the
-    # run takes far longer than the test waits, even on an idle machine (the wheeled plant's 200 s
-    # took only a few seconds once it became faster), and its arrays stay small
-    args = ["compare", "--plant", "mujoco", "--profiles", "cubic", "--duration", "100"]
+    # A run far longer than the test waits: 100 s on the MuJoCo plant (about half a millisecond
+    # per period) where it is installed (CI); else the wheeled plant's 200 s moves, five
+    # profiles (a few seconds on an idle machine since the plant became fast)
+    if importlib.util.find_spec("mujoco") is not None:
+        args = ["compare", "--plant", "mujoco", "--profiles", "cubic", "--duration", "100"]
+    else:
+        args = ["compare", "--duration", "200"]
     args += ["--json", str(js)]
     code, elapsed, err = _interrupt(args, "mecanum-adrc", "stdout")
     assert code == 130
