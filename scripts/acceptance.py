@@ -43,9 +43,9 @@ from typing import Any
 import numpy as np
 
 import mecanum_adrc as ma
-from mecanum_adrc import _core, metrics
+from mecanum_adrc import metrics
 from mecanum_adrc._build import make_plant, make_reference
-from mecanum_adrc.config import Config, load_config
+from mecanum_adrc.config import Config, SensorConfig, load_config
 from mecanum_adrc.montecarlo import Randomization, monte_carlo
 from mecanum_adrc.simulation import ClippedWheelTorques, PlantWrapper
 
@@ -217,31 +217,26 @@ def run_montecarlo(
     }
 
 
+def tracker_config(cfg: Config) -> Config:
+    """``cfg`` measuring with row (b)'s sensors on the wheeled plant (``[sensors]``: tracker,
+    50 um / 0.5 mrad, no IMU bias, fine encoders, a 2-period delay) and declaring them as row
+    (b) does (``[controller]``: boundary observer, the noise, ``latency = 2``)."""
+    fields = ("tracker_noise", "imu_noise", "imu_bias", "encoder_counts", "speed_window", "delay")
+    s = noisy_sensors()
+    return dataclasses.replace(
+        cfg,
+        experiment=dataclasses.replace(cfg.experiment, plant="wheeled", sensors="tracker"),
+        sensors=SensorConfig(**{k: getattr(s, k) for k in fields}),
+        controller=dataclasses.replace(
+            cfg.controller, observer="boundary", noise=NOISE, latency=DELAY
+        ),
+    )
+
+
 def run_montecarlo_declared(cfg: Config, trials: int, seed: int = 0) -> dict[str, float]:
-    """The Monte-Carlo row on the wheeled plant measuring with row (b)'s sensors (tracker,
-    50 um / 0.5 mrad, 2-period delay), declared to the controller as in row (b): the same
-    call into the core as :func:`mecanum_adrc.montecarlo.monte_carlo` makes, with this plant
-    and controller (the runner takes a sensor set by name only)."""
-    exp = dataclasses.replace(cfg.experiment, plant="wheeled")
-    cfg = dataclasses.replace(cfg, experiment=exp)
-    _, ref = make_reference("cubic", cfg)
-    plant = make_plant("wheeled", cfg, sensors=noisy_sensors())
-    ctrl = controller(cfg, "wheeled", "noisy", plant)
-    widths = dataclasses.asdict(RANDOMIZATION)
-    for name in ("disturbance", "noise"):
-        widths[name] = tuple(widths[name])
-    scale = metrics.held_axis_scale(exp.start, exp.goal, cfg.robot.d)
-    out = _core.monte_carlo_trials(
-        ctrl, plant, ref.position, ref.velocity, ref.acceleration, start=exp.start,
-        goal=exp.goal, held_scale=scale, trials=trials, seed=seed, first=0, threads=None,
-        **widths,
-    )  # fmt: skip
-    rmse = out["rmse"]
-    return {
-        "heading lost": float(np.count_nonzero(out["failed"])),
-        "p95 RMSE x, y": float(max(np.percentile(rmse[:, 0], 95), np.percentile(rmse[:, 1], 95))),
-        "trials": float(rmse.shape[0]),
-    }
+    """The Monte-Carlo row on the wheeled plant measuring with row (b)'s sensors, declared to
+    the controller as in row (b) (:func:`tracker_config`)."""
+    return run_montecarlo(tracker_config(cfg), trials, seed)
 
 
 def mujoco_available() -> bool:

@@ -27,6 +27,7 @@ import numpy as np
 __all__ = [
     "DEFAULT_ROBOT",
     "DEFAULT_GAINS",
+    "PAPER_GAINS",
     "DEFAULT_DT",
     "inertia_matrix",
     "feedback_gains",
@@ -59,15 +60,26 @@ DEFAULT_ROBOT: dict[str, Any] = {
     "friction": (2.0, 2.0, 0.2),
 }
 
-#: Default gains: paper observer gains (section 4), paper filter cut-offs (section 5) and the
-#: feedback gains of wn = 5 rad/s, zeta = 1 on every axis (section 6).
-DEFAULT_GAINS: dict[str, Any] = {
+#: The paper's gains: observer gains (section 4), filter cut-offs (section 5) and the feedback
+#: gains of wn = 5 rad/s, zeta = 1 on every axis (section 6).
+PAPER_GAINS: dict[str, Any] = {
     "c1": (250.0, 250.0, 250.0),
     "c2": (15.0, 15.0, 15.0),
     "c3": (2.5, 2.5, 2.5),
     "cutoff": (17.5, 25.0, 20.0),
     "k1": (25.0, 25.0, 25.0),
     "k2": (10.0, 10.0, 10.0),
+}
+
+#: The library's default gains (docs/tuning.md, "The default gains"): the paper's C1 and C2,
+#: C3 = (5, 5, 2.5), cut-offs 200 rad/s, wn = 20 rad/s at zeta = 1 (K1 = wn^2, K2 = 2 wn).
+DEFAULT_GAINS: dict[str, Any] = {
+    "c1": (250.0, 250.0, 250.0),
+    "c2": (15.0, 15.0, 15.0),
+    "c3": (5.0, 5.0, 2.5),
+    "cutoff": (200.0, 200.0, 200.0),
+    "k1": (20.0**2,) * 3,
+    "k2": (2.0 * 20.0,) * 3,
 }
 
 #: Default control period (s), section 6.

@@ -10,11 +10,12 @@ asserted where it is met: with the exact pose, with row (b)'s declared tracker, 
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from paths import load_script
 
 import mecanum_adrc as ma
-from mecanum_adrc.config import load_config
+from mecanum_adrc.config import default_config, load_config
 
 acceptance = load_script("acceptance")
 
@@ -54,11 +55,14 @@ def test_the_script_declares_the_issues_targets():
     assert acceptance.TORQUE_LIMIT == pytest.approx(ma.Motor().stall_wheel_torque(12.0))
 
 
-def test_the_candidate_is_not_the_library_default():
-    """The library's defaults stay the paper's gains (README); the candidate is a file."""
-    paper = ma.Gains()
-    assert tuple(paper.k1) == (25.0, 25.0, 25.0) and tuple(paper.k2) == (10.0, 10.0, 10.0)
-    assert tuple(CFG.gains.k1) != tuple(paper.k1)
+def test_the_candidate_is_the_library_default():
+    """The candidate (examples/tuned.toml) is the library's ``Gains()``; the embedded
+    experiment keeps the paper's (``Gains.paper()``: K1 = wn^2, K2 = 2 wn at wn = 5 rad/s)."""
+    assert CFG.gains == ma.Gains()
+    paper = default_config().gains
+    assert paper == ma.Gains.paper() and paper != ma.Gains()
+    np.testing.assert_array_equal(paper.k1, 5.0**2)
+    np.testing.assert_array_equal(paper.k2, 2 * 5.0)
 
 
 @pytest.mark.parametrize("plant", _plants())

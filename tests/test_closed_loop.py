@@ -9,7 +9,8 @@ from mecanum_adrc import Controller, Disturbance, Gains, PaperPlant, Robot, simu
 
 ROBOT = Robot()
 M = ROBOT.inertia
-K1 = Gains().k1
+PAPER = Gains.paper()  # the paper's gains: eq. 17 at the paper's numbers
+K1 = PAPER.k1
 GAMMA = 5.0  # N on x, inside the C3 bound (|Gamma / M| = 1 < 2.5)
 
 
@@ -21,7 +22,9 @@ def regulate(observer, rejection, dt=1e-3, seconds=20.0):
         disturbance=Disturbance.constant([GAMMA, 0.0, 0.0]),
     )
     res = simulate(
-        Controller(dt=dt, observer=observer, rejection=rejection), plant, np.zeros((n, 3))
+        Controller(gains=PAPER, dt=dt, observer=observer, rejection=rejection),
+        plant,
+        np.zeros((n, 3)),
     )
     tail = slice(3 * n // 4, None)
     return res, res.pose[tail, 0].mean(), res.gamma_hat[tail, 0].mean()

@@ -8,7 +8,7 @@ import json
 import numpy as np
 import pytest
 
-from mecanum_adrc import Gains, Robot
+from mecanum_adrc import Robot
 from mecanum_adrc.config import default_config
 from mecanum_adrc.experiments import (
     JSON_SCHEMA,
@@ -53,7 +53,7 @@ def test_step_follows_the_critically_damped_response(result):
     """Exact model, no disturbance: e'' = -K1 e - K2 e', wn = 5 rad/s, zeta = 1, so
     e(t) = e0 (1 + wn t) exp(-wn t), without overshoot."""
     run = result.runs["step"].result
-    wn = np.sqrt(Gains().k1[0])
+    wn = np.sqrt(default_config().gains.k1[0])
     e0 = np.subtract(default_config().experiment.start, default_config().experiment.goal)
     analytic = np.outer((1 + wn * run.time) * np.exp(-wn * run.time), e0)
     np.testing.assert_allclose(run.error, analytic, atol=2e-3 * np.abs(e0).max())

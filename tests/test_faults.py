@@ -17,9 +17,11 @@ from mecanum_adrc import (
 
 DT = 1e-3
 GAMMA = 5.0  # N on x, inside the C3 bound
+# The fault policy's documented numbers are for the paper's gains (docs/reliability.md).
+PAPER = Gains.paper()
 # Recovery bound: five time constants of the slowest Butterworth (zeta = 1/sqrt(2),
 # wc = 17.5 rad/s): 5 / (zeta wc) = 0.40 s = 400 samples (docs/reliability.md).
-RECOVERY = int(np.ceil(5 / (np.sqrt(0.5) * min(Gains().cutoff)) / DT))
+RECOVERY = int(np.ceil(5 / (np.sqrt(0.5) * min(PAPER.cutoff)) / DT))
 
 
 def ramp(k):
@@ -31,7 +33,7 @@ def ramp(k):
 def run(fault=lambda k, y: y, n=6000, ctrl=None, times=None, tau_limit=None):
     """Closed loop on the paper's plant with a constant disturbance; `fault(k, y)` corrupts the
     measurement. Returns per-step arrays."""
-    c = Controller(dt=DT) if ctrl is None else ctrl
+    c = Controller(gains=PAPER, dt=DT) if ctrl is None else ctrl
     p = PaperPlant(dt=DT, disturbance=Disturbance.constant([GAMMA, 0.0, 0.0]))
     p.reset([0.0, 0.0, 0.0])
     c.reset([0.0, 0.0, 0.0], full=True)
@@ -60,7 +62,7 @@ def nominal():
 
 @pytest.mark.parametrize("bad", [None, [np.nan, 0.0, 0.0], [0.0, np.inf, 0.0]])
 def test_off_measurement_holds_output_and_state(bad):
-    c = Controller(dt=DT)
+    c = Controller(gains=PAPER, dt=DT)
     c.step([0.001, 0.0, 0.0], [0.0, 0.0, 0.0])
     before = (c.x1_hat, c.x2_hat, c.disturbance, c.last_force)
     tau = c.step(bad, [0.0, 0.0, 0.0])
@@ -74,7 +76,7 @@ def test_off_measurement_holds_output_and_state(bad):
 
 
 def test_strict_mode_raises_and_leaves_state(nominal):
-    c = Controller(dt=DT, strict=True)
+    c = Controller(gains=PAPER, dt=DT, strict=True)
     c.step([0.001, 0.0, 0.0], [0.0, 0.0, 0.0])
     snap = c.snapshot()
     with pytest.raises(InvalidParameterError, match="y"):
@@ -108,7 +110,7 @@ def test_garbage_is_gated_when_a_gate_is_set(nominal):
         return y + np.array([1e3, 0.0, 0.0]) if k == 3000 else y
 
     ungated = run(spike)
-    gated = run(spike, ctrl=Controller(dt=DT, innovation_gate=0.01))
+    gated = run(spike, ctrl=Controller(gains=PAPER, dt=DT, innovation_gate=0.01))
     assert gated["status"][3000] == Status.INNOVATION_GATED
     assert np.max(np.abs(ungated["err"][3000:])) > 0.1  # one 1 km spike throws it off
     assert np.max(np.abs(gated["err"][3000:])) < 1e-3  # held over: no visible effect
@@ -134,15 +136,28 @@ def test_slow_sensor_sample_and_hold_stays_bounded(nominal):
     assert abs(r["err"][-1]) < 1e-6
 
 
-@pytest.mark.parametrize("delay", [1, 5, 20])
-def test_delayed_measurement_stays_stable(delay):
+def _delayed(delay):
     buf = []
 
     def delayed(k, y):
         buf.append(y)
         return buf[max(0, len(buf) - 1 - delay)]
 
-    r = run(delayed)
+    return delayed
+
+
+@pytest.mark.parametrize("delay", [1, 5, 20])
+def test_delayed_measurement_stays_stable(delay):
+    r = run(_delayed(delay))
+    assert np.max(np.abs(r["err"][3000:])) < 1e-3
+    assert abs(r["err"][-1]) < 1e-6
+
+
+@pytest.mark.parametrize(("delay", "declared"), [(1, 0), (5, 0), (1, 1), (5, 5), (20, 20)])
+def test_delayed_measurement_with_the_default_gains(delay, declared):
+    """The default gains (faster than the paper's) take a few undeclared samples of delay; a
+    longer one must be declared (``latency=``), which the predictor then removes."""
+    r = run(_delayed(delay), ctrl=Controller(dt=DT, latency=declared))
     assert np.max(np.abs(r["err"][3000:])) < 1e-3
     assert abs(r["err"][-1]) < 1e-6
 
@@ -168,7 +183,7 @@ def test_actuator_saturation_with_applied_force_feedback_does_not_wind_up():
     limit = 6.0
 
     def loop(feedback):
-        c = Controller(dt=DT)
+        c = Controller(gains=PAPER, dt=DT)
         p = PaperPlant(dt=DT, disturbance=Disturbance.constant([GAMMA, 0.0, 0.0]))
         p.reset([0.0, 0.0, 0.0])
         c.reset([0.0, 0.0, 0.0], full=True)
@@ -203,7 +218,7 @@ def test_jitter_within_range_uses_the_real_interval():
     v = np.array([0.1, -0.05, 0.02])
 
     def drive(timed):
-        c = Controller(dt=DT)
+        c = Controller(gains=PAPER, dt=DT)
         c.reset(v * (times[0] - DT), v, full=True)
         worst = 0.0
         for k, t in enumerate(times):
@@ -223,7 +238,7 @@ def test_jitter_within_range_uses_the_real_interval():
     ("t1", "needle"), [(0.0, "previous"), (-0.001, "previous"), (np.nan, "t"), (np.inf, "t")]
 )
 def test_bad_timestamps_raise(t1, needle):
-    c = Controller(dt=DT)
+    c = Controller(gains=PAPER, dt=DT)
     c.step([0, 0, 0], [0, 0, 0], t=0.0)
     snap = c.snapshot()
     with pytest.raises(InvalidParameterError, match=needle):
@@ -232,7 +247,7 @@ def test_bad_timestamps_raise(t1, needle):
 
 
 def test_late_timestamp_is_clamped_and_flagged():
-    c = Controller(dt=DT)
+    c = Controller(gains=PAPER, dt=DT)
     c.step([0, 0, 0], [0, 0, 0], t=0.0)
     c.step([0, 0, 0], [0, 0, 0], t=0.5)  # 500 periods late
     assert Status(c.status) == Status.DT_CLAMPED
@@ -244,14 +259,14 @@ def test_late_timestamp_is_clamped_and_flagged():
 
 def test_policy_validation():
     with pytest.raises(InvalidParameterError, match="dt_max"):
-        Controller(dt=DT, dt_max=0.5 * DT)
+        Controller(gains=PAPER, dt=DT, dt_max=0.5 * DT)
     with pytest.raises(InvalidParameterError, match="dt_max"):
-        Controller(dt=DT, dt_max=1.0)  # 25 rad/s cut-off above Nyquist at 1 s
+        Controller(gains=PAPER, dt=DT, dt_max=1.0)  # 25 rad/s cut-off above Nyquist at 1 s
     with pytest.raises(InvalidParameterError, match="dt_min"):
-        Controller(dt=DT, dt_min=2 * DT)
+        Controller(gains=PAPER, dt=DT, dt_min=2 * DT)
     with pytest.raises(InvalidParameterError, match="innovation_gate"):
-        Controller(dt=DT, innovation_gate=0.0)
-    c = Controller(dt=DT)
+        Controller(gains=PAPER, dt=DT, innovation_gate=0.0)
+    c = Controller(gains=PAPER, dt=DT)
     c.set_policy(strict=True, innovation_gate=0.5)
     assert c.strict and c.innovation_gate == 0.5 and c.dt_max == 2 * DT
 

@@ -41,8 +41,8 @@ def test_implicit_sign_term_equals_the_equivalent_control():
 
 @pytest.mark.parametrize("observer", ["implicit", "explicit"])
 def test_estimate_saturates_beyond_the_c3_bound(observer):
-    """|M^-1 Gamma| = 4 m/s^2 > C3 = 2.5: the sign term sits at +1 and the estimate at M C3."""
-    force = np.array([20.0, 0.0, 0.0])
+    """|M^-1 Gamma| = 1.6 C3 > C3: the sign term sits at +1 and the estimate at M C3."""
+    force = np.array([1.6 * M[0] * C3[0], 0.0, 0.0])
     res = hold_origin(Disturbance.constant(force), observer=observer)
     assert np.all(res.observer_input[-2000:, 0] == 1.0)
     assert res.gamma_hat[-1, 0] == pytest.approx(M[0] * C3[0], rel=1e-6)

@@ -555,11 +555,12 @@ def test_implicit_rejection_of_constant_disturbance(mass_error: tuple[float, ...
 
 
 def test_explicit_observer_chatters() -> None:
-    """Section 4.1: under a constant disturbance the explicit form's s_k switches sign."""
+    """Section 4.1 (the paper's gains): under a constant disturbance the explicit form's s_k
+    switches sign."""
     dt, n = 1e-3, 6000
     pos, vel, acc = zeros_reference(n)
     out = ref.simulate(
-        None, None, dt, pos, vel, acc, observer="explicit",
+        None, ref.PAPER_GAINS, dt, pos, vel, acc, observer="explicit",
         disturbance=ref.Disturbance.constant([5.0, 0.0, 0.0]),
     )  # fmt: skip
     s = out["observer_input"][-1000:, 0]
@@ -570,7 +571,8 @@ def test_explicit_observer_chatters() -> None:
 
 
 def test_observer_saturates_beyond_c3() -> None:
-    """|Gamma/M| > C3: s_k sits at +1, Gamma_hat approaches M C3, the sliding regime is lost.
+    """|Gamma/M| > C3 (the paper's gains): s_k sits at +1, Gamma_hat approaches M C3, the
+    sliding regime is lost.
 
     With s = 1 the implicit observer's fixed point (plant at rest, tau = -Gamma) is
     e = (Gamma/M - C3) / (a C1 + C2), xh2 = -C1 e, and the law gives
@@ -580,13 +582,13 @@ def test_observer_saturates_beyond_c3() -> None:
     gamma = 20.0  # Gamma / M = 4 > C3 = 2.5
     pos, vel, acc = zeros_reference(n)
     out = ref.simulate(
-        None, None, dt, pos, vel, acc, disturbance=ref.Disturbance.constant([gamma, 0.0, 0.0]),
-        substeps=2,
+        None, ref.PAPER_GAINS, dt, pos, vel, acc,
+        disturbance=ref.Disturbance.constant([gamma, 0.0, 0.0]), substeps=2,
     )  # fmt: skip
     m = M_DEFAULT + 4 * IW_DEFAULT / R_DEFAULT**2
     mu = ref.DEFAULT_ROBOT["friction"][0]
-    c1, c2, c3 = (ref.DEFAULT_GAINS[k][0] for k in ("c1", "c2", "c3"))
-    k1, k2 = ref.DEFAULT_GAINS["k1"][0], ref.DEFAULT_GAINS["k2"][0]
+    c1, c2, c3 = (ref.PAPER_GAINS[k][0] for k in ("c1", "c2", "c3"))
+    k1, k2 = ref.PAPER_GAINS["k1"][0], ref.PAPER_GAINS["k2"][0]
     assert gamma / m > c3
     s = out["observer_input"][:, 0]
     np.testing.assert_array_equal(s[-5000:], 1.0)

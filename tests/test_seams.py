@@ -190,7 +190,7 @@ def test_both_sides_of_the_k2_boundary(observer: str) -> None:
     from mecanum_adrc import Gains, InvalidParameterError, Robot
 
     target = [0.1, -0.1, 0.05]
-    kick = float(np.max(Robot().inertia * 25.0 * np.abs(target)))  # M K1 |e|, N
+    kick = float(np.max(Robot().inertia * Gains().k1 * np.abs(target)))  # M K1 |e|, N
     limit = 2.0 / 1e-3
     c = Controller(gains=Gains(k2=0.995 * limit), observer=observer)
     c.reset([0.0, 0.0, 0.0])

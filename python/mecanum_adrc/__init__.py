@@ -7,7 +7,7 @@ Example
 -------
 >>> import numpy as np
 >>> from mecanum_adrc import Controller
->>> ctrl = Controller()                      # the paper's robot and gains, dt = 1 ms
+>>> ctrl = Controller()                      # the paper's robot, the default gains, dt = 1 ms
 >>> ctrl.reset([0.0, 0.0, 0.0])
 >>> tau = ctrl.step([0.0, 0.0, 0.0], [-0.1, 0.1, 0.0])
 >>> bool(tau[0] < 0 < tau[1])

@@ -57,8 +57,9 @@ def make_profile(kind: str, exp: ExperimentConfig) -> profiles.Profile:
 
 def make_plant(kind: str, config: Config, **options: Any) -> Any:
     """The plant ``kind`` ("wheeled", "paper" or "mujoco") for the configuration's robot and
-    period; the wheeled and MuJoCo plants get the experiment's sensor set unless ``sensors=`` is
-    given (the MuJoCo plant needs the optional ``mujoco`` package).
+    period; the wheeled and MuJoCo plants get the configuration's sensor set
+    (:meth:`Config.make_sensors`: the preset ``experiment.sensors`` with ``[sensors]``) unless
+    ``sensors=`` is given (the MuJoCo plant needs the optional ``mujoco`` package).
 
     Raises
     ------
@@ -72,8 +73,7 @@ def make_plant(kind: str, config: Config, **options: Any) -> Any:
     if kind == "paper":
         return _core.PaperPlant(config.robot, dt=dt, **options)
     if "sensors" not in options:
-        src = config.experiment.sensors
-        options["sensors"] = _core.Sensors.ideal() if src == "ideal" else _core.Sensors(source=src)
+        options["sensors"] = config.make_sensors()
     if kind == "mujoco":
         return MujocoPlant(config.robot, dt=dt, **options)
     # kind == "wheeled"

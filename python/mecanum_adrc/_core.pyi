@@ -140,9 +140,11 @@ class Robot:
 class Gains:
     """Observer (C1, C2, C3), filter cut-off and controller (K1, K2) gains per axis (x, y, theta).
 
-    Each argument is a float (same on every axis) or a sequence of 3. Defaults: the paper's
-    C1 = 250 1/s, C2 = 15 1/s^2, C3 = 2.5 m/s^2, cut-offs (17.5, 25, 20) rad/s, and
-    K1 = 25 1/s^2, K2 = 10 1/s (wn = 5 rad/s, zeta = 1; not in the paper).
+    Each argument is a float (same on every axis) or a sequence of 3. Defaults (the library's,
+    docs/tuning.md "The default gains"; not the paper's, see :meth:`paper`): C1 = 250 1/s,
+    C2 = 15 1/s^2, C3 = (5, 5, 2.5) m/s^2 (rad/s^2 on theta), cut-offs 200 rad/s, and
+    K1 = 400 1/s^2, K2 = 40 1/s (wn = 20 rad/s, zeta = 1). Made for a 1 kHz loop (or faster):
+    for a slower one use :meth:`tune`.
     """
 
     def __new__(
@@ -156,6 +158,11 @@ class Gains:
         k2: _PerAxis | None = None,
     ) -> Gains: ...
     @staticmethod
+    def paper() -> Gains:
+        """The paper's gains: C1 = 250 1/s, C2 = 15 1/s^2, C3 = 2.5 m/s^2, cut-offs
+        (17.5, 25, 20) rad/s, and K1 = 25 1/s^2, K2 = 10 1/s (wn = 5 rad/s, zeta = 1; not in
+        the paper)."""
+    @staticmethod
     def from_bandwidth(
         wn: _PerAxis | None = None,
         zeta: _PerAxis | None = None,
@@ -165,7 +172,8 @@ class Gains:
         c3: _PerAxis | None = None,
         cutoff: _PerAxis | None = None,
     ) -> Gains:
-        """Gains with K1 = wn^2, K2 = 2 zeta wn (wn in rad/s; defaults 5 rad/s and 1)."""
+        """Gains with K1 = wn^2, K2 = 2 zeta wn (wn in rad/s; defaults 5 rad/s and 1); the
+        observer gains and cut-offs as given, or the paper's."""
     @staticmethod
     def tune(
         robot: Robot | None = None,
@@ -366,7 +374,7 @@ class Controller:
     robot : Robot, optional
         Nominal model (default: the paper's robot).
     gains : Gains, optional
-        Gains (default: ``Gains()``).
+        Gains (default: ``Gains()``, the library's defaults; the paper's: ``Gains.paper()``).
     dt : float
         Control period (s), default 1e-3.
     observer : {"implicit", "explicit", "boundary"}

@@ -40,7 +40,9 @@ from .experiments import (
     ComparisonResult,
     check_controllers,
     controllers_json,
+    default_gains_json,
     run_controllers,
+    run_default_gains,
 )
 from .labels import AXES, LABELS
 from .metrics import SUMMARY_UNITS
@@ -54,7 +56,7 @@ from .plotting import (
 )
 from .sweep import load_design, sweep
 
-__all__ = ["main", "format_controller_tables", "format_tables"]
+__all__ = ["main", "format_controller_tables", "format_default_gains", "format_tables"]
 
 #: Exit status after Ctrl-C (128 + SIGINT, the shell's convention).
 EXIT_INTERRUPTED = 130
@@ -115,6 +117,12 @@ def _parser() -> argparse.ArgumentParser:
         help="per-wheel torque limit known to the controller (N m): anti-windup",
     )
     c.add_argument("--no-rejection", action="store_true", help="turn disturbance rejection off")
+    c.add_argument(
+        "--no-default-gains",
+        action="store_true",
+        help="do not also run the ADRC at the library's default gains Gains() (shown by default "
+        "next to the configuration's gains, the paper's unless [gains] sets others)",
+    )
     c.add_argument(
         "--no-anti-windup",
         action="store_true",
@@ -255,7 +263,7 @@ def _apply_overrides(cfg: Config, args: argparse.Namespace) -> Config:
         controller=dataclasses.replace(cfg.controller, **ctrl_kw),
     )
     new.make_controller()  # validate dt/observer now, with a clear message
-    return new
+    return _with_sensors(new, args)
 
 
 def _fmt(x: float) -> str:
@@ -292,6 +300,34 @@ _EXTRA_KEYS = (
     "peak_abs_tau",
     "control_energy",
 )
+
+
+def format_default_gains(config: ComparisonResult, defaults: ComparisonResult) -> str:
+    """Tables 2 and 3 of the run at the library's default gains, the configuration's run's
+    values in brackets."""
+    kinds = list(defaults.runs)
+    header = [LABELS[k] for k in kinds]
+    g = defaults.config.gains
+    blocks = []
+    for key, title in (
+        ("overshoot_pct", "Overshoot Mp (%)"),
+        ("rmse", "RMSE (m, m, rad)"),
+    ):
+        new, old = defaults.table(key), config.table(key)
+        rows = [
+            (f"{key.split('_')[0]}({a})", [f"{_fmt(new[k][a])} [{_fmt(old[k][a])}]" for k in kinds])
+            for a in AXES
+        ]
+        blocks.append(
+            _table(
+                f"{title} at the library's default gains Gains() (K1 = {_fmt(g.k1[0])}, "
+                f"K2 = {_fmt(g.k2[0])}, cut-off {_fmt(g.cutoff[0])} rad/s)   "
+                "[the configuration's gains]",
+                rows,
+                header,
+            )
+        )
+    return "\n\n".join(blocks)
 
 
 def format_tables(result: ComparisonResult) -> str:
@@ -403,15 +439,21 @@ def _compare(args: argparse.Namespace) -> int:
             flush=True,
         )
     results = _in_worker(run_controllers, cfg, controllers)
+    defaults = None
+    if "adrc" in controllers and not args.no_default_gains:
+        defaults = _in_worker(run_default_gains, cfg)
     single = results[controllers[0]] if len(controllers) == 1 else None
     if not args.quiet:
         print()
         print(format_tables(single) if single is not None else format_controller_tables(results))
+        if defaults is not None:
+            print()
+            print(format_default_gains(results["adrc"], defaults))
     if args.json is not None:
-        if controllers == ("adrc",):
-            _write(args.json, results["adrc"].dumps())  # the single-controller document
-        else:
-            _write(args.json, strict_dumps(controllers_json(results)))
+        doc = results["adrc"].to_json() if controllers == ("adrc",) else controllers_json(results)
+        if defaults is not None:
+            doc["default_gains"] = default_gains_json(defaults)
+        _write(args.json, strict_dumps(doc))
         if not args.quiet:
             print(f"\nnumbers: {args.json}")
     if args.log is not None:
@@ -434,6 +476,31 @@ def _model_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", type=Path, help="TOML file with robot, gains and options")
     p.add_argument("--plant", choices=PLANTS, help="plant model (default from the config)")
     p.add_argument("--sensors", choices=SENSORS, help="sensor set of the wheeled plant")
+    for flag, unit, what in (
+        ("tracker-noise", "M", "standard deviation of the tracker's x and y noise (m)"),
+        ("imu-noise", "RAD", "standard deviation of the IMU yaw noise (rad)"),
+        ("imu-bias", "RAD", "constant IMU yaw bias (rad)"),
+    ):
+        p.add_argument(f"--{flag}", type=float, metavar=unit, help=f"{what}; [sensors]")
+    p.add_argument(
+        "--sensor-delay",
+        type=int,
+        metavar="PERIODS",
+        help="delay of the pose measurement (control periods); [sensors] delay",
+    )
+
+
+def _with_sensors(cfg: Config, args: argparse.Namespace) -> Config:
+    """``cfg`` with the sensor parameters given on the command line (``--tracker-noise`` ...)
+    replacing those of its ``[sensors]``; checked now, the message naming the flag."""
+    names = {"tracker_noise": "tracker_noise", "imu_noise": "imu_noise"}
+    names.update(imu_bias="imu_bias", delay="sensor_delay")
+    given = {k: getattr(args, a) for k, a in names.items() if getattr(args, a, None) is not None}
+    if not given:
+        return cfg
+    new = dataclasses.replace(cfg, sensors=dataclasses.replace(cfg.sensors, **given))
+    new.make_sensors()
+    return new
 
 
 def _controller_argument(p: argparse.ArgumentParser) -> None:
@@ -539,6 +606,7 @@ def _montecarlo(args: argparse.Namespace) -> int:
     cfg = load_config(args.config) if args.config else default_config()
     exp_kw = {k: getattr(args, k) for k in ("plant", "sensors") if getattr(args, k) is not None}
     cfg = dataclasses.replace(cfg, experiment=dataclasses.replace(cfg.experiment, **exp_kw))
+    cfg = _with_sensors(cfg, args)
     rnd = Randomization(
         mass=args.mass,
         inertia=args.inertia,

@@ -1,8 +1,10 @@
 """Configuration files: the robot, the gains, the controller options and the experiment, in TOML.
 
 The embedded defaults are the paper's robot (Table 1 with the documented estimates) and gains
-(C1 = 250, C2 = 15, C3 = 2.5, cut-offs 17.5/25/20 rad/s, K1 = 25, K2 = 10). ``mecanum-adrc config
---dump`` writes them out; a file may give any subset of the keys, the rest keep their defaults.
+(C1 = 250, C2 = 15, C3 = 2.5, cut-offs 17.5/25/20 rad/s, K1 = 25, K2 = 10: the paper's experiment;
+the library's own default gains, ``Gains()``, are faster: docs/tuning.md). ``mecanum-adrc config
+--dump`` writes them out; a file may give any subset of the keys, the rest keep their defaults
+(the gains: those of ``preset``).
 
 Schema (units in brackets)::
 
@@ -10,7 +12,8 @@ Schema (units in brackets)::
                   wheel_inertia [kg m^2],
                   friction = [mu_x, mu_y, mu_theta] [N s/m, N s/m, N m s/rad]
     [gains]       c1 [1/s], c2 [1/s^2], c3 [m/s^2], cutoff [rad/s], k1 [1/s^2], k2 [1/s]
-                  (each a number or a list of 3)
+                  (each a number or a list of 3), preset = "paper" | "default" (the gains the
+                  keys left out take: the paper's, or the library's defaults Gains())
     [controller]  dt [s], observer = "implicit" | "explicit" | "boundary",
                   rejection = true | false,
                   noise [m, m, rad] (declared pose-noise sigma, a number or a list of 3; sets
@@ -21,6 +24,10 @@ Schema (units in brackets)::
                   left out: derived from [gains], the same closed-loop bandwidth; see
                   :class:`BaselineConfig`): ladrc_controller_bandwidth [rad/s],
                   ladrc_observer_bandwidth [rad/s], pid_bandwidth [rad/s], pid_filter_ratio [-]
+    [sensors]     the sensor set's parameters, replacing those of the preset
+                  ``experiment.sensors`` (optional; :class:`SensorConfig`): tracker_noise [m],
+                  imu_noise [rad], imu_bias [rad], encoder_counts [-], speed_window [periods],
+                  delay [periods]
     [experiment]  start, goal [m, m, rad], duration [s], settle [s],
                   plant = "wheeled" | "paper" | "mujoco" (needs mecanum-adrc[mujoco]),
                   sensors = "odometry_imu" | "tracker" | "odometry" | "ideal" (wheeled plant),
@@ -56,12 +63,16 @@ __all__ = [
     "ControllerConfig",
     "CONTROLLER_MODELS",
     "ExperimentConfig",
+    "GAIN_PRESETS",
     "PLANTS",
     "PROFILE_ORDER",
     "SENSORS",
+    "SENSOR_KEYS",
+    "SensorConfig",
     "default_config",
     "dump_config",
     "load_config",
+    "make_sensors",
 ]
 
 #: Profiles of the paper's comparison first, then the extra rows.
@@ -95,6 +106,61 @@ class ControllerConfig:
     noise: float | tuple[float, ...] | None = None
     latency: int | None = None
     torque_limit: float | None = None
+
+
+#: The keys of ``[sensors]``: :class:`~mecanum_adrc.Sensors`' parameters besides ``source``.
+SENSOR_KEYS = ("tracker_noise", "imu_noise", "imu_bias", "encoder_counts", "speed_window", "delay")
+
+
+@dataclass(frozen=True)
+class SensorConfig:
+    """Parameters of the sensor set of the wheeled and MuJoCo plants, replacing those of the
+    preset ``experiment.sensors`` (:class:`~mecanum_adrc.Sensors`; None: the preset's).
+
+    Attributes
+    ----------
+    tracker_noise : m
+        Standard deviation of the tracker's x and y noise.
+    imu_noise : rad
+        Standard deviation of the IMU yaw noise.
+    imu_bias : rad
+        Constant IMU yaw bias.
+    encoder_counts : -
+        Encoder counts per wheel revolution.
+    speed_window : periods
+        Periods over which the driver's speed estimate differences the counts.
+    delay : periods
+        Delay of the pose measurement (whole control periods).
+    """
+
+    tracker_noise: float | None = None
+    imu_noise: float | None = None
+    imu_bias: float | None = None
+    encoder_counts: int | None = None
+    speed_window: int | None = None
+    delay: int | None = None
+
+    def given(self) -> dict[str, Any]:
+        """The parameters that are set (not None)."""
+        return {k: v for k, v in dataclasses.asdict(self).items() if v is not None}
+
+
+def make_sensors(preset: str, sensors: SensorConfig | None = None) -> _core.Sensors:
+    """The sensor set ``preset`` (one of :data:`SENSORS`; "ideal": :meth:`Sensors.ideal`, whose
+    source is the tracker) with the parameters ``sensors`` sets replacing the preset's.
+
+    Raises
+    ------
+    InvalidParameterError, InvalidTypeError
+        An unknown preset, or a bad parameter (the message names it).
+    """
+    _validate.option(preset, "sensors", SENSORS)
+    base = _core.Sensors.ideal() if preset == "ideal" else _core.Sensors(source=preset)
+    given = {} if sensors is None else sensors.given()
+    if not given:
+        return base
+    values = {k: given.get(k, getattr(base, k)) for k in SENSOR_KEYS}
+    return _core.Sensors(source=base.source, **values)
 
 
 @dataclass(frozen=True)
@@ -192,10 +258,16 @@ class Config:
     """Everything a run needs: robot and gains (the extension's objects) and the options."""
 
     robot: _core.Robot = field(default_factory=_core.Robot)
-    gains: _core.Gains = field(default_factory=_core.Gains)
+    gains: _core.Gains = field(default_factory=_core.Gains.paper)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     experiment: ExperimentConfig = field(default_factory=ExperimentConfig)
     baselines: BaselineConfig = field(default_factory=BaselineConfig)
+    sensors: SensorConfig = field(default_factory=SensorConfig)
+
+    def make_sensors(self) -> _core.Sensors:
+        """The sensor set of the wheeled and MuJoCo plants: the preset ``experiment.sensors``
+        with ``[sensors]``' parameters (:func:`make_sensors`)."""
+        return make_sensors(self.experiment.sensors, self.sensors)
 
     def controller_robot(self, plant: Any = None) -> _core.Robot:
         """The controllers' nominal model: ``robot``, or with ``experiment.controller_model ==
@@ -273,6 +345,8 @@ class Config:
         }
         if set_:
             out["baselines"] = set_
+        if self.sensors.given():
+            out["sensors"] = self.sensors.given()
         return out
 
 
@@ -296,7 +370,8 @@ def _finite_or_null(value: Any) -> Any:
 
 
 def default_config() -> Config:
-    """The embedded defaults: the paper's robot and gains, dt = 1 ms, the diagonal move."""
+    """The embedded defaults: the paper's robot and gains (:meth:`Gains.paper`, not the
+    library's faster ``Gains()``), dt = 1 ms, the diagonal move."""
     return Config()
 
 
@@ -318,6 +393,19 @@ def _section(data: Mapping[str, Any], name: str, keys: tuple[str, ...]) -> dict[
     if unknown:
         raise InvalidParameterError(f"[{name}] has unknown keys {unknown}; known: {list(keys)}")
     return dict(sec)
+
+
+#: The gain sets ``[gains] preset`` starts from: the paper's (the embedded default) or the
+#: library's defaults (:class:`~mecanum_adrc.Gains` ``()``, docs/tuning.md).
+GAIN_PRESETS = ("paper", "default")
+
+
+def _gains(sec: dict[str, Any]) -> _core.Gains:
+    """``[gains]``: the preset's gains (the paper's unless ``preset = "default"``) with the keys
+    given replacing theirs."""
+    preset = _validate.option(sec.pop("preset", "paper"), "[gains] preset", GAIN_PRESETS)
+    base = _core.Gains.paper() if preset == "paper" else _core.Gains()
+    return _core.Gains(**{k: sec.get(k, getattr(base, k)) for k in _GAIN_KEYS})
 
 
 def _tuple3(value: Any, name: str) -> tuple[float, float, float]:
@@ -407,13 +495,12 @@ def from_dict(data: Mapping[str, Any]) -> Config:
         Unknown sections or keys, or invalid values (the message names them).
     """
     _validate.instance(data, "data", Mapping, "a mapping of sections (parsed TOML)")
-    unknown = sorted(set(data) - {"robot", "gains", "controller", "experiment", "baselines"})
+    sections = ("robot", "gains", "controller", "experiment", "baselines", "sensors")
+    unknown = sorted(set(data) - set(sections))
     if unknown:
-        raise InvalidParameterError(
-            f"unknown sections {unknown}; known: robot, gains, controller, experiment, baselines"
-        )
+        raise InvalidParameterError(f"unknown sections {unknown}; known: {', '.join(sections)}")
     robot = _core.Robot(**_section(data, "robot", _ROBOT_KEYS))
-    gains = _core.Gains(**_section(data, "gains", _GAIN_KEYS))
+    gains = _gains(_section(data, "gains", ("preset", *_GAIN_KEYS)))
     ctrl_sec = _section(
         data, "controller", ("dt", "observer", "rejection", "noise", "latency", "torque_limit")
     )
@@ -424,10 +511,21 @@ def from_dict(data: Mapping[str, Any]) -> Config:
     experiment = _experiment(_section(data, "experiment", exp_keys))
     base_keys = tuple(f.name for f in dataclasses.fields(BaselineConfig))
     baselines = BaselineConfig(**_section(data, "baselines", base_keys))
+    sensors = SensorConfig(**_section(data, "sensors", SENSOR_KEYS))
     cfg = Config(
-        robot=robot, gains=gains, controller=controller, experiment=experiment, baselines=baselines
+        robot=robot,
+        gains=gains,
+        controller=controller,
+        experiment=experiment,
+        baselines=baselines,
+        sensors=sensors,
     )
     cfg.make_controller()  # validates dt, observer and the cut-offs against Nyquist
+    if "sensors" in data:  # checked now, the message naming the section
+        try:
+            cfg.make_sensors()
+        except MecanumAdrcError as exc:
+            raise type(exc)(f"[sensors]: {exc}") from None
     if "baselines" in data:  # the gains given: checked now, the message naming the section
         for kind in ("ladrc", "pid"):
             try:

@@ -12,6 +12,7 @@ for side-by-side printing only. Nothing here is tuned to reproduce them.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from dataclasses import dataclass, field
@@ -19,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from . import _validate, metrics
+from . import _core, _validate, metrics
 from ._build import make_plant, make_profile, make_reference
 from .config import CONTROLLERS, Config, _finite_or_null, default_config, validate_experiment
 from .exceptions import InvalidParameterError
@@ -34,10 +35,12 @@ __all__ = [
     "JSON_SCHEMA",
     "CONTROLLERS_SCHEMA",
     "controllers_json",
+    "default_gains_json",
     "make_plant",
     "make_profile",
     "run_comparison",
     "run_controllers",
+    "run_default_gains",
 ]
 
 JSON_SCHEMA = "mecanum-adrc/compare/1"
@@ -263,6 +266,30 @@ def run_controllers(
     for name in names:
         _controller(cfg, name, None)  # built on the configured robot: checks before any run
     return {name: run_comparison(cfg, controller=name, **plant_options) for name in names}
+
+
+def run_default_gains(
+    config: Config | None = None, **plant_options: Any
+) -> ComparisonResult | None:
+    """:func:`run_comparison` of the ADRC with the library's default gains (``Gains()``,
+    docs/tuning.md) instead of the configuration's, every other option the same; None when the
+    configuration's gains are those already. ``compare`` shows it next to the configuration's
+    run (by default the paper's gains)."""
+    cfg = default_config() if config is None else config
+    _validate.instance(cfg, "config", Config, "a Config")
+    defaults = _core.Gains()
+    if cfg.gains == defaults:
+        return None
+    return run_comparison(dataclasses.replace(cfg, gains=defaults), **plant_options)
+
+
+def default_gains_json(result: ComparisonResult) -> dict[str, Any]:
+    """The ``default_gains`` entry of compare's JSON documents: the gains (``Gains()``) and the
+    ``profiles`` of :func:`run_default_gains`' result, as in :meth:`ComparisonResult.to_json`."""
+    return {
+        "gains": _finite_or_null(result.config.baseline_gains("adrc")),
+        "profiles": result.profiles_json(),
+    }
 
 
 def check_controllers(controllers: Any, name: str = "controllers") -> tuple[str, ...]:

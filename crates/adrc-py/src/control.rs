@@ -123,7 +123,7 @@ impl PyController {
         braking: Option<PerAxis<n::braking>>,
     ) -> PyResult<Self> {
         let robot = robot.map_or_else(Robot::paper, |r| r.0);
-        let gains = gains.map_or_else(Gains::paper, |g| g.0);
+        let gains = gains.map_or_else(Gains::default, |g| g.0);
         let options = ControllerOptions {
             dt: dt.map_or(ControllerOptions::DEFAULT_DT, |d| d.0),
             observer: observer.map_or(Ok(ObserverKind::DEFAULT), |o| core(o.0.parse()))?,

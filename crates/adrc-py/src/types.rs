@@ -145,7 +145,7 @@ impl PyGains {
         k1: Option<PerAxis<n::k1>>,
         k2: Option<PerAxis<n::k2>>,
     ) -> PyResult<Self> {
-        let d = Gains::paper();
+        let d = Gains::default();
         let inner = core(Gains::new(
             gain_or(c1, d.observer.c1),
             gain_or(c2, d.observer.c2),
@@ -155,6 +155,15 @@ impl PyGains {
             gain_or(k2, d.k2),
         ))?;
         Ok(Self { inner })
+    }
+
+    /// The paper's gains: C1 = 250, C2 = 15, C3 = 2.5, cut-offs (17.5, 25, 20) rad/s, and
+    /// K1 = 25, K2 = 10 (wn = 5 rad/s, zeta = 1; not in the paper).
+    #[staticmethod]
+    fn paper() -> Self {
+        Self {
+            inner: Gains::paper(),
+        }
     }
 
     /// K1 = wn², K2 = 2 zeta wn; observer gains and cut-offs as given or the paper's.

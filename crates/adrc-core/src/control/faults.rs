@@ -75,7 +75,11 @@ impl FaultPolicy {
         if self.dt_max >= limit {
             return Err(AdrcError::OutOfRange {
                 name: "dt_max",
-                expected: format!("< pi / max(cutoff) = {limit} s (Nyquist)"),
+                expected: format!(
+                    "< pi / max(cutoff) = {limit} s, the Nyquist limit of the {max_cutoff} rad/s \
+                     cut-off (dt_max, the longest sample interval accepted, is 2 dt unless set): \
+                     lower the cut-offs (e.g. Gains.tune(robot, dt)) or shorten dt"
+                ),
                 value: self.dt_max,
             });
         }

@@ -21,8 +21,15 @@ pub struct Gains {
 impl Gains {
     /// Paper cut-offs (17.5, 25, 20) rad/s.
     pub const PAPER_CUTOFF: [f64; 3] = [17.5, 25.0, 20.0];
-    /// Default closed-loop natural frequency (rad/s), not in the paper.
+    /// Closed-loop natural frequency of [`Gains::paper`] and of [`Gains::from_bandwidth`]'s
+    /// default (rad/s), not in the paper.
     pub const DEFAULT_WN: f64 = 5.0;
+    /// Closed-loop natural frequency of the library's defaults, [`Gains::default`] (rad/s).
+    pub const DEFAULT_BANDWIDTH: f64 = 20.0;
+    /// Disturbance-filter cut-off of [`Gains::default`] (rad/s, every axis).
+    pub const DEFAULT_CUTOFF: f64 = 200.0;
+    /// C3 of [`Gains::default`] (m/s², m/s², rad/s²).
+    pub const DEFAULT_C3: [f64; 3] = [5.0, 5.0, 2.5];
     /// Default closed-loop damping ratio, not in the paper (critically damped).
     pub const DEFAULT_ZETA: f64 = 1.0;
 
@@ -97,8 +104,20 @@ impl Gains {
 }
 
 impl Default for Gains {
+    /// The library's defaults (`docs/tuning.md`, "The default gains"), not the paper's: the
+    /// paper's observer gains C1 = 250 1/s, C2 = 15 1/s², with C3 = (5, 5, 2.5), cut-offs
+    /// 200 rad/s and wn = 20 rad/s at zeta = 1 (K1 = 400 1/s², K2 = 40 1/s). The paper's own:
+    /// [`Gains::paper`].
     fn default() -> Self {
-        Self::paper()
+        Self {
+            observer: ObserverGains {
+                c3: Vector3::from(Self::DEFAULT_C3),
+                ..ObserverGains::paper()
+            },
+            cutoff: Vector3::repeat(Self::DEFAULT_CUTOFF),
+            k1: Vector3::repeat(Self::DEFAULT_BANDWIDTH * Self::DEFAULT_BANDWIDTH),
+            k2: Vector3::repeat(2.0 * Self::DEFAULT_ZETA * Self::DEFAULT_BANDWIDTH),
+        }
     }
 }
 
@@ -172,6 +191,19 @@ impl Default for ControllerOptions {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn default_gains_are_the_documented_bandwidth_set() {
+        // wn = 20 rad/s, zeta = 1: K1 = wn^2, K2 = 2 zeta wn; the paper's C1, C2.
+        let d = Gains::default();
+        let bw = Gains::from_bandwidth([20.0; 3], [1.0; 3]).unwrap();
+        assert_eq!((d.k1, d.k2), (bw.k1, bw.k2));
+        assert_eq!(d.cutoff, Vector3::repeat(200.0));
+        assert_eq!(d.observer.c3, Vector3::new(5.0, 5.0, 2.5));
+        let p = ObserverGains::paper();
+        assert_eq!((d.observer.c1, d.observer.c2), (p.c1, p.c2));
+        assert_ne!(d, Gains::paper());
+    }
 
     #[test]
     fn gains_from_bandwidth() {
