@@ -140,3 +140,26 @@ def test_the_tracker_example_loads_with_its_sensors_and_declarations():
     c = cfg.make_controller()
     assert c.latency == s.delay  # the delay the plant has is the one declared
     np.testing.assert_array_equal(c.noise, [s.tracker_noise, s.tracker_noise, s.imu_noise])
+
+
+def test_a_sweep_varies_the_sensor_parameters():
+    """sensors.* fields of a design reach each point's plant: the noisier tracker's point
+    tracks the true pose worse on the same trials (common random numbers)."""
+    from mecanum_adrc.sweep import Design, design_from_dict, sweep
+
+    cfg = from_dict(
+        {
+            "experiment": {"plant": "wheeled", "sensors": "tracker", "duration": 2.0},
+            "sensors": {"imu_bias": 0.0, "delay": 1},
+        }
+    )
+    d = Design(config=cfg, grid={"sensors.tracker_noise": [1e-5, 1e-3]}, trials=3)
+    res = sweep(d, workers=1, progress=False)
+    quiet, loud = (res.columns["point"] == i for i in (0, 1))
+    for axis in ("rmse_x", "rmse_y"):
+        assert res.columns[axis][loud].mean() > 2 * res.columns[axis][quiet].mean()
+    # The design file's [sensors] section overrides the base's; a count field takes integers.
+    d2 = design_from_dict({"sensors": {"delay": 3}, "grid": {"sensors.speed_window": [2, 5]}})
+    assert d2.config.sensors.delay == 3
+    with pytest.raises(TypeError, match="sensors.speed_window must be an integer"):
+        design_from_dict({"grid": {"sensors.speed_window": [2.5]}})

@@ -19,6 +19,9 @@ Fields (a scalar value each; per-axis gains and randomization widths take a suff
 ``experiment.profile``                              one of ``PROFILE_ORDER``
 ``experiment.plant``, ``experiment.sensors``        ``PLANTS``, ``SENSORS``
 ``experiment.duration``, ``experiment.settle``      s (> 0, >= 0)
+``sensors.tracker_noise``, ``imu_noise``,           m, rad (>= 0); rad; the sensor set's
+``imu_bias``, ``encoder_counts``, ``speed_window``,  counts, periods, periods (integers)
+``delay``                                           (``[sensors]``, docs/plant.md section 4)
 ``randomization.mass``, ``inertia``, ``friction``,  relative half-widths in [0, 1)
 ``motor``
 ``randomization.disturbance``, ``noise``            N, N, N m; m, m, rad (>= 0)
@@ -81,6 +84,9 @@ def _fields() -> dict[str, str]:
     out["experiment.sensors"] = ",".join(SENSORS)
     out["experiment.duration"] = "positive"
     out["experiment.settle"] = "non_negative"
+    out.update({f"sensors.{k}": "non_negative" for k in ("tracker_noise", "imu_noise")})
+    out["sensors.imu_bias"] = "real"
+    out.update({f"sensors.{k}": "count" for k in ("encoder_counts", "speed_window", "delay")})
     out.update({f"randomization.{w}": "width" for w in _WIDTHS})
     for v in ("disturbance", "noise"):
         out[f"randomization.{v}"] = "non_negative"
@@ -101,6 +107,10 @@ def _check_value(name: str, value: Any) -> Any:
         return _validate.positive(value, name)
     if kind == "non_negative":
         return _validate.non_negative(value, name)
+    if kind == "real":
+        return _validate.finite(value, name)
+    if kind == "count":
+        return _validate.count(value, name)
     if kind == "width":
         x = _validate.finite(value, name)
         if not 0.0 <= x < 1.0:
@@ -342,6 +352,7 @@ def apply_point(design: Design, point: Mapping[str, Any]) -> tuple[Config, str, 
     use_bw = False
     ctrl: dict[str, Any] = {}
     exp: dict[str, Any] = {}
+    sens: dict[str, Any] = {}
     rnd = dataclasses.asdict(design.randomization)
     profile = design.profile
     for name, value in point.items():
@@ -353,6 +364,8 @@ def apply_point(design: Design, point: Mapping[str, Any]) -> tuple[Config, str, 
             gains[key] = _set_axes(gains[key], axis, value)
         elif group == "controller":
             ctrl[key] = value
+        elif group == "sensors":
+            sens[key] = value
         elif key == "profile":
             profile = value
         elif group == "experiment":
@@ -371,6 +384,7 @@ def apply_point(design: Design, point: Mapping[str, Any]) -> tuple[Config, str, 
         gains=new_gains,
         controller=dataclasses.replace(cfg.controller, **ctrl),
         experiment=dataclasses.replace(cfg.experiment, **exp),
+        sensors=dataclasses.replace(cfg.sensors, **sens),
     )
     return new, profile, Randomization(**rnd)
 
@@ -402,8 +416,8 @@ def design_from_dict(data: Mapping[str, Any], base_dir: str | Path = ".") -> Des
     """A :class:`Design` from parsed TOML (see ``docs/scale.md``): ``[sweep]`` (trials, seed,
     chunk, profile, samples, and ``config``: a configuration file relative to the design
     file), ``[grid]`` or ``[random]``, ``[randomization]``, ``[failure]``, and the sections of
-    a configuration file (``[robot]``, ``[gains]``, ``[controller]``, ``[experiment]``), which
-    override the ``config`` file's."""
+    a configuration file (``[robot]``, ``[gains]``, ``[controller]``, ``[experiment]``,
+    ``[sensors]``), which override the ``config`` file's."""
     _validate.instance(data, "design", Mapping, "a mapping of sections (parsed TOML)")
     sweep = dict(_validate.instance(data.get("sweep", {}), "[sweep]", Mapping, "a table"))
     unknown = sorted(set(sweep) - set(_SWEEP_KEYS))
@@ -419,10 +433,11 @@ def design_from_dict(data: Mapping[str, Any], base_dir: str | Path = ".") -> Des
                 conf = tomllib.load(f)
         except (OSError, tomllib.TOMLDecodeError) as exc:
             raise InvalidParameterError(f"sweep.config: cannot read {path}: {exc}") from None
-    for sec in ("robot", "gains", "controller", "experiment"):
+    config_sections = ("robot", "gains", "controller", "experiment", "sensors")
+    for sec in config_sections:
         if sec in data:
             conf[sec] = {**conf.get(sec, {}), **data[sec]}
-    bad = sorted(set(data) - set(_TOP) - {"robot", "gains", "controller", "experiment"})
+    bad = sorted(set(data) - set(_TOP) - set(config_sections))
     if bad:
         raise InvalidParameterError(
             f"design: unknown sections {bad}; known: {', '.join(_TOP)}, and the config sections"
