@@ -1,4 +1,4 @@
-"""Saturated steps under the voltage limit at the candidate gains (issue 13 item 4).
+"""Saturated steps under the voltage limit at the default gains (issue 13 item 4).
 
 The grid: plant (the wheeled plant, whose driver clips each armature voltage at the battery;
 the MuJoCo plant, whose hubs follow the torque-speed line of a DC motor at that voltage) x
@@ -13,11 +13,12 @@ back (``simulate(..., anti_windup=True)``) and is judged on the TRUE pose: Mp (%
 axes and the final error (m on x, y; rad on theta) at the end of a horizon of 3 s plus twice
 the time the move takes at the top speed.
 
-The rotation is also run with the theta observer's C3 raised from 2.5 to 5 ("rotation, C3
-theta 5"): at 2.5 a pure rotation on the wheeled plant fails with or without saturation (the
-theta disturbance bound M C3 is below the plant's yaw resistance near rest; docs/model.md
-section 6.2). A second, small run: the 1 m step along x with the odometry, ``torque_limit`` at
-the drive's peak against at the traction (the odometry's drift under wheel slip).
+The rotation is also run with the theta observer's C3 lowered from the default 5 to the
+paper's 2.5 ("rotation, C3 theta 2.5"): at 2.5 a pure rotation on the wheeled plant fails with
+or without saturation (the theta disturbance bound M C3 is below the plant's yaw resistance near
+rest; docs/model.md section 6.2), which is why the default takes 5. A second, small run:
+the 1 m step along x with the odometry, ``torque_limit`` at the drive's peak against at the
+traction (the odometry's drift under wheel slip).
 
 Prints every run and the two tables; ``--write`` puts them into docs/model.md between
 ``<!-- BEGIN GENERATED saturation -->`` / ``<!-- END GENERATED saturation -->`` and the
@@ -59,7 +60,7 @@ TORQUE_CLIP = 1.5
 MUJOCO_MU = 0.7
 VOLTAGES = (6.0, 12.0, 24.0, 48.0)
 LENGTHS = (0.5, 1.0, 2.0, 3.0)
-MOVES = ("diagonal", "x", "rotation", "rotation, C3 theta 5")
+MOVES = ("diagonal", "x", "rotation", "rotation, C3 theta 2.5")
 CONTROLLERS = ("plain", "declared")
 #: (sensors, actuator) per plant.
 SETUPS = {
@@ -133,9 +134,9 @@ def declared(kind: str, inner: Any, vb: float, actuator: str) -> dict[str, Any]:
 
 def controller_of(cfg: Any, inner: Any, move: str, opts: dict[str, Any]) -> ma.Controller:
     gains = cfg.gains
-    if move.endswith("C3 theta 5"):  # diagnostic: the theta observer's bound raised
+    if move.endswith("C3 theta 2.5"):  # diagnostic: the theta observer's bound the paper's
         g = gains
-        gains = ma.Gains(c1=g.c1, c2=g.c2, c3=(g.c3[0], g.c3[1], 5.0), cutoff=g.cutoff,
+        gains = ma.Gains(c1=g.c1, c2=g.c2, c3=(g.c3[0], g.c3[1], 2.5), cutoff=g.cutoff,
                          k1=g.k1, k2=g.k2)  # fmt: skip
     c = cfg.controller
     return ma.Controller(cfg.controller_robot(inner), gains, c.dt, observer=c.observer, **opts)
@@ -197,12 +198,12 @@ def table(rows: list[dict[str, Any]]) -> str:
     """The summary: per plant set-up and battery voltage, Mp (%) of the four step lengths
     (0.5 / 1 / 2 / 3 m, or rad) per move and controller; the worst final errors of the
     declared controller on the true pose (and of the measurement, in brackets); and the
-    rotation's final error at the candidate theta C3."""
+    rotation's final error at the paper's theta C3 = 2.5."""
     by = {(r["plant"], r["sensors"], r["actuator"], r["battery"], r["move"], r["controller"],
            r["length"]): r for r in rows}  # fmt: skip
     head = [
         "plant, sensors, actuator", "V_b", "diagonal: plain", "declared", "x: plain",
-        "declared", "rotation, C3 theta 5: plain", "declared",
+        "declared", "rotation: plain", "declared",
         "final error, declared, worst: x, y moves, m (measured); rotation, rad",
         "rotation, C3 theta 2.5: final error, rad",
     ]  # fmt: skip
@@ -213,19 +214,20 @@ def table(rows: list[dict[str, Any]]) -> str:
             if (*key, vb, "x", "plain", LENGTHS[0]) not in by:
                 continue
             cells = [_SETUP_TITLE[key], f"{vb:g} V"]
-            for move in ("diagonal", "x", "rotation, C3 theta 5"):
+            for move in ("diagonal", "x", "rotation"):
                 for ck in CONTROLLERS:
                     mps = [max(0.0, by[(*key, vb, move, ck, L)]["mp_pct"]) for L in LENGTHS]
                     cell = " / ".join(f"{m:.2f}" for m in mps)
                     cells.append(f"**{cell}**" if max(mps) > MP_BOUND else cell)
             dec = [by[(*key, vb, m, "declared", L)] for m in ("diagonal", "x") for L in LENGTHS]
-            rot = [by[(*key, vb, "rotation, C3 theta 5", "declared", L)] for L in LENGTHS]
+            rot = [by[(*key, vb, "rotation", "declared", L)] for L in LENGTHS]
             true_xy = max(r["final_xy"] for r in dec)
             measured = max(r["final_measured_xy"] for r in dec)
             cells.append(
                 f"{fmt(true_xy)} ({fmt(measured)}); {fmt(max(r['final_theta'] for r in rot))}"
             )
-            bad = [by[(*key, vb, "rotation", ck, L)] for ck in CONTROLLERS for L in LENGTHS]
+            paper = "rotation, C3 theta 2.5"
+            bad = [by[(*key, vb, paper, ck, L)] for ck in CONTROLLERS for L in LENGTHS]
             cells.append(fmt(max(r["final_theta"] for r in bad)))
             lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)

@@ -72,11 +72,11 @@ PAPER_GAINS: dict[str, Any] = {
 }
 
 #: The library's default gains (docs/tuning.md, "The default gains"): the paper's C1 and C2,
-#: C3 = (5, 5, 2.5), cut-offs 200 rad/s, wn = 20 rad/s at zeta = 1 (K1 = wn^2, K2 = 2 wn).
+#: C3 = 5, cut-offs 200 rad/s, wn = 20 rad/s at zeta = 1 (K1 = wn^2, K2 = 2 wn).
 DEFAULT_GAINS: dict[str, Any] = {
     "c1": (250.0, 250.0, 250.0),
     "c2": (15.0, 15.0, 15.0),
-    "c3": (5.0, 5.0, 2.5),
+    "c3": (5.0, 5.0, 5.0),
     "cutoff": (200.0, 200.0, 200.0),
     "k1": (20.0**2,) * 3,
     "k2": (2.0 * 20.0,) * 3,

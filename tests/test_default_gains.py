@@ -30,13 +30,13 @@ def _values(g: ma.Gains) -> dict[str, tuple[float, ...]]:
 
 def test_the_defaults_are_the_documented_bandwidth_set():
     """wn = 20 rad/s at zeta = 1 gives K1 = wn^2 and K2 = 2 zeta wn; cut-offs 200 rad/s; the
-    paper's C1 and C2; C3 = 5 on x and y, 2.5 on theta."""
+    paper's C1 and C2; C3 = 5 on every axis."""
     wn, zeta = 20.0, 1.0
     g = ma.Gains()
     np.testing.assert_array_equal(g.k1, wn**2)
     np.testing.assert_array_equal(g.k2, 2 * zeta * wn)
     np.testing.assert_array_equal(g.cutoff, 200.0)
-    np.testing.assert_array_equal(g.c3, [5.0, 5.0, 2.5])
+    np.testing.assert_array_equal(g.c3, 5.0)
     np.testing.assert_array_equal(g.c1, ma.Gains.paper().c1)
     np.testing.assert_array_equal(g.c2, ma.Gains.paper().c2)
     assert _values(g) == {k: tuple(v) for k, v in reference.DEFAULT_GAINS.items()}

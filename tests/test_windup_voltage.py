@@ -1,4 +1,4 @@
-"""Saturated steps under the battery's voltage limit at the candidate gains (issue 13 item 4;
+"""Saturated steps under the battery's voltage limit at the default gains (issue 13 item 4;
 docs/model.md section 6.2, "Voltage saturation").
 
 The grid of scripts/saturation_grid.py, as a regression test. Every run is judged on the true
@@ -30,17 +30,17 @@ grid = load_script("saturation_grid")
 CFG = load_config(grid.CONFIG)
 LEVER = CFG.robot.d
 LENGTHS = grid.LENGTHS
-MOVES = ("diagonal", "x", "rotation, C3 theta 5")
+MOVES = ("diagonal", "x", "rotation")
 
 
 def _run(plant, vb, move, length, sensors="exact", actuator="voltage", controller="declared"):
     return grid.run(CFG, plant, vb, move, length, sensors, actuator, controller)
 
 
-def test_the_grid_uses_the_candidate_gains_and_the_issues_bounds():
+def test_the_grid_uses_the_default_gains_and_the_issues_bounds():
     g = CFG.gains
     assert tuple(g.k1) == (400.0,) * 3 and tuple(g.k2) == (40.0,) * 3
-    assert tuple(g.c3) == (5.0, 5.0, 2.5) and tuple(g.cutoff) == (200.0,) * 3
+    assert g == ma.Gains() and tuple(g.c3) == (5.0,) * 3 and tuple(g.cutoff) == (200.0,) * 3
     assert CFG.controller.dt == 1e-3
     assert (grid.MP_BOUND, grid.FINAL_BOUND) == (1.0, 1e-4)
 
@@ -115,14 +115,23 @@ def test_odometry_settles_on_its_measurement_without_overshoot(vb, move, length)
     assert r["final_measured_xy"] <= grid.FINAL_BOUND, r
 
 
+@pytest.mark.parametrize("length", (0.01, 0.5))
+def test_rotation_at_the_default_theta_c3(length):
+    """C3 = 5 on theta: M_theta C3 = 2.24 N m is above the wheeled plant's yaw resistance near
+    rest, so a rotation, small or saturated, reaches its goal."""
+    r = _run("wheeled", 12.0, "rotation", length)
+    assert grid.passes(r, LEVER), r
+
+
 @pytest.mark.xfail(
     strict=True,
-    reason="theta C3 = 2.5: M_theta C3 = 1.12 N m is below the wheeled plant's yaw resistance "
-    "near rest; the rotation stalls short with or without saturation (docs/model.md 6.2)",
+    reason="theta C3 = 2.5 (the paper's): M_theta C3 = 1.12 N m is below the wheeled plant's "
+    "yaw resistance near rest; the rotation stalls short with or without saturation "
+    "(docs/model.md 6.2)",
 )
 @pytest.mark.parametrize("length", (0.01, 0.5))
-def test_rotation_at_the_candidate_theta_c3(length):
-    r = _run("wheeled", 12.0, "rotation", length)
+def test_rotation_at_the_papers_theta_c3(length):
+    r = _run("wheeled", 12.0, "rotation, C3 theta 2.5", length)
     assert grid.passes(r, LEVER), r
 
 
@@ -132,11 +141,13 @@ def test_rotation_stalls_without_saturation_too():
     -M C3."""
     plant = ma.WheeledPlant(CFG.robot, sensors=ma.Sensors.ideal())
     robot = CFG.controller_robot(plant)
-    ctrl = ma.Controller(robot, CFG.gains, CFG.controller.dt)
+    g = CFG.gains
+    gains = ma.Gains(c1=g.c1, c2=g.c2, c3=(5.0, 5.0, 2.5), cutoff=g.cutoff, k1=g.k1, k2=g.k2)
+    ctrl = ma.Controller(robot, gains, CFG.controller.dt)
     res = ma.simulate(ctrl, plant, np.tile([0.0, 0.0, 0.01], (4000, 1)), q0=[0.0, 0.0, 0.0])
     assert np.array_equal(res.applied[:, 2], res.tau[:, 2])  # never saturated
     assert abs(res.pose[-1, 2] - 0.01) > 1e-3
-    bound = robot.inertia[2] * CFG.gains.c3[2]
+    bound = robot.inertia[2] * gains.c3[2]
     assert res.gamma_hat[-1, 2] == pytest.approx(-bound, rel=1e-6)
 
 
@@ -145,7 +156,7 @@ def test_rotation_stalls_without_saturation_too():
 )
 def test_mujoco_plant_on_the_torque_speed_line(vb, move):
     """A second plant: the MuJoCo hubs on the motor's torque-speed line at V_b. Declared: the
-    bounds; plain clipping overshoots at 24 and 48 V (the rotation at the candidate C3)."""
+    bounds; plain clipping overshoots at 24 and 48 V (the rotation too)."""
     if not grid.mujoco_available():
         pytest.skip("needs the mujoco package")
     r = _run("mujoco", vb, move, 0.5)
@@ -164,3 +175,12 @@ def test_the_committed_tables_are_the_scripts():
     assert sat[0].startswith("| plant, sensors, actuator | V_b |")
     odo = grid.committed_table(text, grid.ODOMETRY).splitlines()
     assert len(odo) == 2 + 2 * len(grid.VOLTAGES)
+
+
+def test_small_rotation_reaches_its_goal_at_the_default_gains():
+    """The same 0.01 rad step at the default theta C3 = 5: the bound M C3 exceeds the yaw
+    resistance, the observer leaves it, and the heading settles on the goal."""
+    plant = ma.WheeledPlant(CFG.robot, sensors=ma.Sensors.ideal())
+    ctrl = ma.Controller(CFG.controller_robot(plant), ma.Gains(), CFG.controller.dt)
+    res = ma.simulate(ctrl, plant, np.tile([0.0, 0.0, 0.01], (4000, 1)), q0=[0.0, 0.0, 0.0])
+    assert abs(res.pose[-1, 2] - 0.01) < 1e-5

@@ -142,7 +142,7 @@ class Gains:
 
     Each argument is a float (same on every axis) or a sequence of 3. Defaults (the library's,
     docs/tuning.md "The default gains"; not the paper's, see :meth:`paper`): C1 = 250 1/s,
-    C2 = 15 1/s^2, C3 = (5, 5, 2.5) m/s^2 (rad/s^2 on theta), cut-offs 200 rad/s, and
+    C2 = 15 1/s^2, C3 = 5 m/s^2 (rad/s^2 on theta), cut-offs 200 rad/s, and
     K1 = 400 1/s^2, K2 = 40 1/s (wn = 20 rad/s, zeta = 1). Made for a 1 kHz loop (or faster):
     for a slower one use :meth:`tune`.
     """

@@ -28,8 +28,8 @@ impl Gains {
     pub const DEFAULT_BANDWIDTH: f64 = 20.0;
     /// Disturbance-filter cut-off of [`Gains::default`] (rad/s, every axis).
     pub const DEFAULT_CUTOFF: f64 = 200.0;
-    /// C3 of [`Gains::default`] (m/s², m/s², rad/s²).
-    pub const DEFAULT_C3: [f64; 3] = [5.0, 5.0, 2.5];
+    /// C3 of [`Gains::default`] (m/s² on x and y, rad/s² on theta; every axis).
+    pub const DEFAULT_C3: f64 = 5.0;
     /// Default closed-loop damping ratio, not in the paper (critically damped).
     pub const DEFAULT_ZETA: f64 = 1.0;
 
@@ -105,13 +105,13 @@ impl Gains {
 
 impl Default for Gains {
     /// The library's defaults (`docs/tuning.md`, "The default gains"), not the paper's: the
-    /// paper's observer gains C1 = 250 1/s, C2 = 15 1/s², with C3 = (5, 5, 2.5), cut-offs
+    /// paper's observer gains C1 = 250 1/s, C2 = 15 1/s², with C3 = 5, cut-offs
     /// 200 rad/s and wn = 20 rad/s at zeta = 1 (K1 = 400 1/s², K2 = 40 1/s). The paper's own:
     /// [`Gains::paper`].
     fn default() -> Self {
         Self {
             observer: ObserverGains {
-                c3: Vector3::from(Self::DEFAULT_C3),
+                c3: Vector3::repeat(Self::DEFAULT_C3),
                 ..ObserverGains::paper()
             },
             cutoff: Vector3::repeat(Self::DEFAULT_CUTOFF),
@@ -199,7 +199,7 @@ mod tests {
         let bw = Gains::from_bandwidth([20.0; 3], [1.0; 3]).unwrap();
         assert_eq!((d.k1, d.k2), (bw.k1, bw.k2));
         assert_eq!(d.cutoff, Vector3::repeat(200.0));
-        assert_eq!(d.observer.c3, Vector3::new(5.0, 5.0, 2.5));
+        assert_eq!(d.observer.c3, Vector3::repeat(5.0));
         let p = ObserverGains::paper();
         assert_eq!((d.observer.c1, d.observer.c2), (p.c1, p.c2));
         assert_ne!(d, Gains::paper());
