@@ -139,8 +139,8 @@ fn bench(c: &mut Criterion) {
             });
         }
     }
-    // Latency compensation (docs/model.md 6.1): 2 and 20 periods declared.
-    for latency in [2, 20] {
+    // Latency compensation (docs/model.md 6.1): 2, 20 and 64 periods declared.
+    for latency in [2, 20, 64] {
         let opts = ControllerOptions {
             latency,
             ..Default::default()
@@ -153,6 +153,18 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    // A fractional latency, 20.5 periods declared in seconds: the partial period besides.
+    let opts = ControllerOptions {
+        latency_time: Some(20.5 * common::DT),
+        ..Default::default()
+    };
+    let mut ctrl = Controller::new(robot, gains, opts).unwrap();
+    group.bench_function("implicit_latency_20.5", |b| {
+        b.iter(|| {
+            k = (k + 1) & 4095;
+            black_box(ctrl.step(black_box(&ys[k]), &target, &z, &z))
+        })
+    });
     // Torque limit (docs/model.md 6.2): conditioning and scaling on every step.
     let opts = ControllerOptions {
         torque_limit: 1.5,

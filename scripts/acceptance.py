@@ -157,10 +157,10 @@ def controller(cfg: Config, kind: str, row: str, plant: Any) -> ma.Controller:
     c = cfg.controller
     opts: dict[str, Any] = {
         "observer": c.observer, "rejection": c.rejection, "noise": c.noise,
-        "latency": c.latency, "torque_limit": c.torque_limit,
+        "latency": c.latency, "latency_time": c.latency_time, "torque_limit": c.torque_limit,
     }  # fmt: skip
     if row == "noisy":
-        opts.update(observer="boundary", noise=NOISE, latency=DELAY)
+        opts.update(observer="boundary", noise=NOISE, latency=DELAY, latency_time=None)
     if row == "saturated":
         opts.update(torque_limit=TORQUE_LIMIT, braking=_braking(kind, plant))
     inner = getattr(plant, "inner", plant)

@@ -695,6 +695,9 @@ class ReferenceController:
         width ``delta = BOUNDARY_SIGMAS * noise`` (section 4.2). Zero if omitted.
     latency : int
         Declared measurement latency d (periods, section 6.1); 0: none.
+    latency_time : float, optional
+        Declared measurement latency L (s) instead: ``L = (d + f) dt`` with d whole periods and
+        ``0 <= f < 1`` (f = 0 within 1e-9 relative); the fraction is predicted over too.
     torque_limit : float
         Per-wheel torque limit (N m, section 6.2); inf: none.
     braking : array_like, shape (3,), optional
@@ -728,6 +731,7 @@ class ReferenceController:
         latency: int = 0,
         torque_limit: float = math.inf,
         braking: Any = None,
+        latency_time: float | None = None,
     ) -> None:
         if observer not in _OBSERVERS:
             raise ValueError(f"observer must be one of {_OBSERVERS}, got {observer!r}")
@@ -766,9 +770,23 @@ class ReferenceController:
             self._m[i] * (self._c3[i] + (self._c2[i] + self._a[i] * self._c1[i]) * self._delta[i])
             for i in range(3)
         ]
-        # Section 6.1: latency d, exact zero-order hold of the nominal model per axis.
-        self.latency = int(latency)
+        # Section 6.1: latency (d + f) dt, exact zero-order hold of the nominal model per axis
+        # over a period, over f dt and over (1 - f) dt.
+        self.latency, self.fraction = int(latency), 0.0
+        if latency_time is not None:
+            periods = float(latency_time) / self.dt
+            if abs(periods - round(periods)) <= 1e-9 * max(1.0, periods):
+                self.latency = round(periods)
+            else:
+                self.latency = math.floor(periods)
+                self.fraction = periods - self.latency
+        self._delayed = self.latency > 0 or self.fraction > 0.0
+        f = self.fraction
         self._zoh = [zero_order_hold(self._m[i], self._mu[i], self.dt) for i in range(3)]
+        self._zoh_f = [zero_order_hold(self._m[i], self._mu[i], f * self.dt) for i in range(3)]
+        self._zoh_g = [
+            zero_order_hold(self._m[i], self._mu[i], (1.0 - f) * self.dt) for i in range(3)
+        ]
         # Section 6.2: torque limit, braking deceleration a_b = half the lower of the limit's
         # guaranteed per-axis deceleration and the declared one.
         self.torque_limit = float(torque_limit)
@@ -801,7 +819,7 @@ class ReferenceController:
         self._tau_prev = [0.0, 0.0, 0.0]
         self._gamma_hat = [0.0, 0.0, 0.0]
         # Section 6.1: the forces sent so far, newest last (at rest under no force before).
-        self._sent = [[0.0, 0.0, 0.0] for _ in range(self.latency + 1)]
+        self._sent = [[0.0, 0.0, 0.0] for _ in range(self.latency + 2)]
         self.predicted_pose = np.array(self._x1)
 
     x1_hat = _array_property("_x1", "Position estimate (m, m, rad).")
@@ -853,23 +871,31 @@ class ReferenceController:
     def _predict(
         self, x1: Sequence[float], vbar: Sequence[float], extra: Sequence[float]
     ) -> tuple[list[float], list[float]]:
-        """Section 6.1: the estimate at t_{k-d} carried to t_k with the forces sent since."""
-        d = self.latency
+        """Section 6.1: the estimate at the sample time t_k - (d + f) dt carried to t_k with the
+        forces sent since, sub-interval by sub-interval (the direct O(d) form)."""
+        d, f, dt = self.latency, self.fraction, self.dt
         q = list(x1)
         mean = list(vbar)
-        v = [0.0, 0.0, 0.0]
         for i in range(3):
             phi, alpha, beta, gamma = self._zoh[i]
-            f = self._sent[-(d + 1)][i] + extra[i]
-            v[i] = phi * (self.dt * vbar[i] - beta * f) / alpha + gamma * f
-        for j in range(d, 0, -1):
-            for i in range(3):
-                phi, alpha, beta, gamma = self._zoh[i]
-                f = self._sent[-j][i] + extra[i]
-                step = alpha * v[i] + beta * f
-                q[i] += step
-                mean[i] = step / self.dt
-                v[i] = phi * v[i] + gamma * f
+            pf, af, bf, gf = self._zoh_f[i]
+            pg, ag, bg, gg = self._zoh_g[i]
+            f1 = self._sent[-(d + 1)][i] + extra[i]  # held over [t_{k-d-1}, t_{k-d})
+            f2 = self._sent[-(d + 2)][i] + extra[i] if f > 0.0 else 0.0  # over the one before
+            # The sample interval [s_{k-1}, s_k]: f dt under f2, then (1 - f) dt under f1; its
+            # mean velocity vbar gives the velocity v_s at its start.
+            vs = (dt * vbar[i] - bf * f2 - ag * gf * f2 - bg * f1) / (af + ag * pf)
+            vb = pf * vs + gf * f2  # at the period boundary t_{k-d-1}
+            vk = pg * vb + gg * f1  # at the sample time s_k
+            q[i] += af * vk + bf * f1  # over f dt to t_{k-d}
+            v = pf * vk + gf * f1
+            v_last = vb
+            for j in range(d, 0, -1):
+                fj = self._sent[-j][i] + extra[i]
+                v_last = v
+                q[i] += alpha * v + beta * fj
+                v = phi * v + gamma * fj
+            mean[i] = (alpha * v_last + beta * (self._sent[-1][i] + extra[i])) / dt
         return q, mean
 
     def _advance_boundary(self, i: int, y: float) -> tuple[float, float]:
@@ -929,11 +955,16 @@ class ReferenceController:
         xd_d: Sequence[float],
         xdd_d: Sequence[float],
     ) -> list[float]:
-        # 1. Observer from t_{k-1} to t_k (with a latency d: from t_{k-d-1} to t_{k-d}, with the
-        # force sent d periods before the last one).
-        d = self.latency
-        if d > 0:
-            self._tau_prev = list(self._sent[-(d + 1)])
+        # 1. Observer from t_{k-1} to t_k (with a latency (d + f) dt: over the sample interval
+        # ending at t_k - (d + f) dt, with the force held over it: the one sent d periods before
+        # the last, and with a fraction f its time average with the one before).
+        d, f = self.latency, self.fraction
+        if self._delayed:
+            last, before = self._sent[-(d + 1)], self._sent[-(d + 2)]
+            if f > 0.0:
+                self._tau_prev = [(1.0 - f) * last[i] + f * before[i] for i in range(3)]
+            else:
+                self._tau_prev = list(last)
         advance = {
             "explicit": self._advance_explicit,
             "implicit": self._advance_implicit,
@@ -953,7 +984,7 @@ class ReferenceController:
         v_hat = [self._x2[i] + self._vel_gain[i] * yf[i] for i in range(3)]
         q = list(y)
         self.predicted_pose = np.array(self._x1)  # without latency: the position estimate
-        if d > 0:
+        if self._delayed:
             extra = gamma_hat if self.rejection else [0.0, 0.0, 0.0]
             q, v_hat = self._predict(self._x1, v_hat, extra)
             self.predicted_pose = np.array(q)

@@ -378,11 +378,17 @@ class Controller:
     noise : float or sequence of 3, optional
         Declared standard deviation of the measurement noise (m, m, rad), per axis; sets the
         boundary observer's layer width (required to be zero, i.e. left out, with the others).
-    latency : int
-        Declared measurement latency in control periods, 0-64 (default 0): the measurement of
-        a step is the pose that many periods earlier. The observer runs on it with the force
+    latency : int, optional
+        Declared measurement latency in control periods, 0-64 (default: none): the measurement
+        of a step is the pose that many periods earlier. The observer runs on it with the force
         sent then, and the law on the pose predicted for now with the nominal model and the
         forces sent since (docs/model.md, section 6.1).
+    latency_time : float, optional
+        The declared latency in seconds instead, finite, >= 0, at most 64 periods: a whole
+        number of periods (within 1e-9 relative) is ``latency``; a fractional one
+        ``(d + f) dt``, ``0 < f < 1``, is compensated too, over the partial period with the
+        force held in it (section 6.1). Giving both ``latency`` and ``latency_time`` is a
+        ValueError.
     torque_limit : float, optional
         Per-wheel torque limit known to the controller (N m; None or inf: none). The force is
         scaled as a whole so that no wheel torque exceeds it (the direction of the generalized
@@ -423,7 +429,8 @@ class Controller:
         shaping_rate: _PerAxis | None = None,
         shaping_jerk: _PerAxis | None = None,
         noise: _PerAxis | None = None,
-        latency: int | None = 0,
+        latency: int | None = None,
+        latency_time: float | None = None,
         torque_limit: float | None = None,
         braking: _PerAxis | None = None,
     ) -> Controller: ...
@@ -556,7 +563,12 @@ class Controller:
         (m/s^2, m/s^2, rad/s^2; docs/model.md, section 6.2)."""
     @property
     def latency(self) -> int:
-        """Declared measurement latency (control periods; 0: none)."""
+        """Declared measurement latency, whole control periods (0: none; with a
+        ``latency_time`` of ``(d + f) dt``, ``0 <= f < 1``, the d)."""
+    @property
+    def latency_time(self) -> float:
+        """Declared measurement latency (s): ``latency_time`` as given, or ``latency`` times
+        ``dt``."""
     @property
     def predicted_pose(self) -> _F:
         """The pose predicted for now from the delayed estimate (m, m, rad), what the law uses

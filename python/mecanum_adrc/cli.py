@@ -102,11 +102,18 @@ def _parser() -> argparse.ArgumentParser:
         metavar=("SX", "SY", "STHETA"),
         help="pose-noise standard deviation declared to the boundary observer (m, m, rad)",
     )
-    c.add_argument(
+    lat = c.add_mutually_exclusive_group()
+    lat.add_argument(
         "--latency",
         type=int,
         metavar="PERIODS",
         help="declared measurement latency the controller compensates (control periods)",
+    )
+    lat.add_argument(
+        "--latency-time",
+        type=float,
+        metavar="SECONDS",
+        help="the same in seconds (fractional periods too; replaces the config's latency)",
     )
     c.add_argument(
         "--torque-limit",
@@ -243,8 +250,11 @@ def _apply_overrides(cfg: Config, args: argparse.Namespace) -> Config:
         ctrl_kw["observer"] = args.observer
     if args.declared_noise is not None:
         ctrl_kw["noise"] = tuple(args.declared_noise)
+    # One declaration of the latency: either option replaces the config's (both keys).
     if args.latency is not None:
-        ctrl_kw["latency"] = args.latency
+        ctrl_kw.update(latency=args.latency, latency_time=None)
+    if args.latency_time is not None:
+        ctrl_kw.update(latency=None, latency_time=args.latency_time)
     if args.torque_limit is not None:
         ctrl_kw["torque_limit"] = args.torque_limit
     if args.no_rejection:

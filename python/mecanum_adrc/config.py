@@ -16,6 +16,8 @@ Schema (units in brackets)::
                   noise [m, m, rad] (declared pose-noise sigma, a number or a list of 3; sets
                   the boundary observer's layer width 3 sigma; only with "boundary"),
                   latency [periods] (declared measurement latency, 0-64, compensated),
+                  latency_time [s] (the same in seconds, fractional periods too; not with
+                  latency),
                   torque_limit [N m] (per-wheel limit known to the controller: anti-windup)
     [baselines]   gains of the baseline controllers of ``--controller ladrc,pid`` (optional;
                   left out: derived from [gains], the same closed-loop bandwidth; see
@@ -86,14 +88,16 @@ class ControllerConfig:
     """Controller options: period ``dt`` (s), observer discretization, rejection switch, and
     the declared pose-noise standard deviation ``noise`` (m, m, rad; a number or 3) of the
     boundary observer (None: not declared), and the declared measurement ``latency`` (whole
-    control periods; None: none), and the per-wheel ``torque_limit`` known to the controller
-    (N m; None: none)."""
+    control periods; None: none) or ``latency_time`` (s, fractional periods too; None: none;
+    not both), and the per-wheel ``torque_limit`` known to the controller (N m; None:
+    none)."""
 
     dt: float = 1e-3
     observer: str = "implicit"
     rejection: bool = True
     noise: float | tuple[float, ...] | None = None
     latency: int | None = None
+    latency_time: float | None = None
     torque_limit: float | None = None
 
 
@@ -213,7 +217,8 @@ class Config:
         robot = self.controller_robot(plant)
         return _core.Controller(
             robot, self.gains, c.dt, observer=c.observer, rejection=c.rejection,
-            noise=c.noise, latency=c.latency, torque_limit=c.torque_limit,
+            noise=c.noise, latency=c.latency, latency_time=c.latency_time,
+            torque_limit=c.torque_limit,
         )  # fmt: skip
 
     def baseline_gains(self, kind: str) -> dict[str, Any]:
@@ -415,7 +420,9 @@ def from_dict(data: Mapping[str, Any]) -> Config:
     robot = _core.Robot(**_section(data, "robot", _ROBOT_KEYS))
     gains = _core.Gains(**_section(data, "gains", _GAIN_KEYS))
     ctrl_sec = _section(
-        data, "controller", ("dt", "observer", "rejection", "noise", "latency", "torque_limit")
+        data,
+        "controller",
+        ("dt", "observer", "rejection", "noise", "latency", "latency_time", "torque_limit"),
     )
     if isinstance(ctrl_sec.get("noise"), list):
         ctrl_sec["noise"] = tuple(ctrl_sec["noise"])

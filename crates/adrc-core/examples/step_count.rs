@@ -1,8 +1,9 @@
 //! Runs N periods of one per-step path, for instruction counts under callgrind, which do not
 //! depend on the machine's load (`scripts/instructions.sh`, docs/benchmarks.md):
 //! `step_count <path> <N>`; paths: ctrl_implicit, ctrl_explicit (the controller step on a
-//! measurement stream), closed_rk4, closed_euler (controller + paper plant), paper_rk4,
-//! paper_euler (the plant alone).
+//! measurement stream), ctrl_latency_<d> (the implicit step with a declared latency of d
+//! periods; a fractional d, e.g. 20.5, is declared in seconds), closed_rk4, closed_euler (controller + paper plant), paper_rk4, paper_euler (the
+//! plant alone).
 use std::hint::black_box;
 
 use adrc_core::Plant;
@@ -24,8 +25,18 @@ fn main() {
     } else {
         ObserverKind::Implicit
     };
+    let periods: f64 = path
+        .strip_prefix("ctrl_latency_")
+        .map_or(0.0, |d| d.parse().expect("ctrl_latency_<periods>"));
+    let (latency, latency_time) = if periods.fract() == 0.0 {
+        (periods as usize, None)
+    } else {
+        (0, Some(periods * 1e-3))
+    };
     let opts = ControllerOptions {
         observer,
+        latency,
+        latency_time,
         ..Default::default()
     };
     let mut c = Controller::new(robot, Gains::paper(), opts).expect("controller");
@@ -42,7 +53,7 @@ fn main() {
     let mut p = PaperPlant::new(&robot, cfg, 1e-3).expect("plant");
     let mut sum = 0.0;
     match path {
-        "ctrl_implicit" | "ctrl_explicit" => {
+        p if p == "ctrl_implicit" || p == "ctrl_explicit" || p.starts_with("ctrl_latency_") => {
             for k in 0..n {
                 let y = Vector3::new(1e-6 * (k % 17) as f64, -0.5e-6 * (k % 13) as f64, 0.0);
                 sum += black_box(c.step(black_box(&y), &target, &z, &z))[0];

@@ -28,10 +28,11 @@ fn controller_and_plant_steps_do_not_allocate() {
         ObserverKind::Explicit,
         ObserverKind::Boundary,
     ] {
-        for (integrator, latency) in [
-            (Integrator::Rk4, 0),
-            (Integrator::SemiImplicitEuler, 0),
-            (Integrator::Rk4, 5),
+        for (integrator, latency, latency_time) in [
+            (Integrator::Rk4, 0, None),
+            (Integrator::SemiImplicitEuler, 0, None),
+            (Integrator::Rk4, 5, None),
+            (Integrator::Rk4, 0, Some(3.4e-3)),
         ] {
             for d in &disturbances {
                 let noise = if observer == ObserverKind::Boundary {
@@ -43,6 +44,7 @@ fn controller_and_plant_steps_do_not_allocate() {
                     observer,
                     noise,
                     latency,
+                    latency_time,
                     torque_limit: if latency > 0 { 1.5 } else { f64::INFINITY },
                     ..Default::default()
                 };
@@ -77,7 +79,7 @@ fn controller_and_plant_steps_do_not_allocate() {
                 assert_eq!(
                     after - before,
                     0,
-                    "{observer:?} {integrator:?} {latency} {d:?}"
+                    "{observer:?} {integrator:?} {latency} {latency_time:?} {d:?}"
                 );
                 assert!(sum.is_finite());
             }

@@ -46,7 +46,7 @@ pub mod n {
         controller_bandwidth, coulomb_friction, cutoff, d1, d2, disturbance, dt, dt_max, dt_min,
         efficiency, filter_ratio, first, friction, friction_compensation, friction_error,
         friction_smoothing, full, gains, gear_ratio, goal, gravity, held_scale, imu_bias,
-        imu_noise, inertia, innovation_gate, integrator, k, k1, k2, latency, mass, mass_error, motor,
+        imu_noise, inertia, innovation_gate, integrator, k, k1, k2, latency, latency_time, mass, mass_error, motor,
         motor_friction, multipliers, no_load_current, no_load_speed, noise, noise_fraction, observer,
         observer_bandwidth, omega, phase, platform_inertia, pos, pos_ref, presliding, q0,
         ratio, rejection, resistance, ripple, robot, roller_damping, roller_resistance, rollers, rolling,

@@ -100,10 +100,12 @@ impl PyController {
     #[new]
     #[pyo3(signature = (robot=None, gains=None, dt=None, *, observer=None, rejection=None,
         strict=None, dt_min=None, dt_max=None, innovation_gate=None, shaping_rate=None,
-        shaping_jerk=None, noise=None, latency=None, torque_limit=None, braking=None),
+        shaping_jerk=None, noise=None, latency=None, latency_time=None, torque_limit=None,
+        braking=None),
         text_signature = "(robot=None, gains=None, dt=0.001, *, observer='implicit', \
         rejection=True, strict=False, dt_min=None, dt_max=None, innovation_gate=None, \
-        shaping_rate=None, shaping_jerk=None, noise=None, latency=0, torque_limit=None, braking=None)")]
+        shaping_rate=None, shaping_jerk=None, noise=None, latency=None, latency_time=None, \
+        torque_limit=None, braking=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         robot: Option<Obj<PyRobot, n::robot>>,
@@ -119,9 +121,16 @@ impl PyController {
         shaping_jerk: Option<PerAxisLimit<n::shaping_jerk>>,
         noise: Option<PerAxis<n::noise>>,
         latency: Option<Count<n::latency>>,
+        latency_time: Option<Limit<n::latency_time>>,
         torque_limit: Option<Limit<n::torque_limit>>,
         braking: Option<PerAxis<n::braking>>,
     ) -> PyResult<Self> {
+        if let (Some(_), Some(t)) = (&latency, &latency_time) {
+            // Declared twice (even as latency=0): refused by name, as the core refuses it.
+            return Err(
+                crate::errors::PyAdrcError(adrc_core::control::latency::both_given(t.0)).into(),
+            );
+        }
         let robot = robot.map_or_else(Robot::paper, |r| r.0);
         let gains = gains.map_or_else(Gains::paper, |g| g.0);
         let options = ControllerOptions {
@@ -131,6 +140,7 @@ impl PyController {
             noise: noise.map_or([0.0; 3], |x| x.0).into(),
             // A count beyond usize is beyond the core's limit too: it refuses it by name.
             latency: latency.map_or(0, |x| usize::try_from(x.0).unwrap_or(usize::MAX)),
+            latency_time: latency_time.map(|x| x.0),
             torque_limit: torque_limit.map_or(f64::INFINITY, |x| x.0),
             braking: braking.map(|b| b.0.into()),
         };
@@ -381,10 +391,16 @@ impl PyController {
     fn braking_deceleration<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array(py, self.inner.braking_deceleration().as_slice())
     }
-    /// Declared measurement latency (control periods; 0: none).
+    /// Declared measurement latency, whole control periods (0: none; with a latency_time of
+    /// (d + f) dt, 0 <= f < 1, the d).
     #[getter]
     fn latency(&self) -> usize {
         self.inner.latency()
+    }
+    /// Declared measurement latency (s): latency_time as given, or latency times dt.
+    #[getter]
+    fn latency_time(&self) -> f64 {
+        self.inner.latency_time()
     }
     /// Pose predicted for now from the delayed estimate (m, m, rad): what the law uses with a
     /// declared latency; x1_hat without one.

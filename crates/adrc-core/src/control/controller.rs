@@ -51,7 +51,8 @@ impl Controller {
         let dt = period("dt", options.dt)?;
         let policy = FaultPolicy::for_period(dt);
         let width = options.boundary_width()?;
-        let delay = Delay::new(&robot, dt, latency::latency(options.latency)?);
+        let (periods, fraction) = latency::declared(options.latency, options.latency_time, dt)?;
+        let delay = Delay::new(&robot, dt, periods, fraction);
         let limit = windup::torque_limit(options.torque_limit)?;
         let declared = options
             .braking
@@ -531,9 +532,21 @@ impl Controller {
     pub fn braking_deceleration(&self) -> Vector3<f64> {
         self.windup.braking()
     }
-    /// Declared measurement latency (periods; 0: none).
+    /// Declared measurement latency, its whole periods d (0: none; with a latency in seconds
+    /// of `(d + f) dt`, `0 <= f < 1`, the d).
     pub fn latency(&self) -> usize {
         self.delay.periods
+    }
+    /// Declared measurement latency (s): as given in seconds, or the whole periods times dt.
+    pub fn latency_time(&self) -> f64 {
+        self.options
+            .latency_time
+            .unwrap_or(self.delay.periods as f64 * self.options.dt)
+    }
+    /// Declared measurement latency in periods, `d + f` (fractional with a latency in seconds
+    /// that is not a whole number of periods).
+    pub fn latency_periods(&self) -> f64 {
+        self.delay.total()
     }
     /// The pose predicted for now from the delayed estimate (m, m, rad; section 6.1): with a
     /// declared latency, what the law uses; without, the position estimate.
@@ -593,11 +606,11 @@ impl Controller {
     }
 }
 
-/// Latency: the observer's period ended d periods ago, so it takes the force sent then (out of
-/// line: the default step does not carry it).
+/// Latency: the observer's sample interval ended L ago, so it takes the force held over it
+/// (out of line: the default step does not carry it).
 #[inline(never)]
 fn delayed_input(state: &mut State, delay: &Delay, c: &Coeffs) {
-    state.tau = delay.ago(delay.periods);
+    state.tau = delay.observer_force();
     state.pred = c.prediction(state);
 }
 

@@ -119,6 +119,11 @@ pub struct ControllerOptions {
     /// [`super::latency::MAX_LATENCY`]): the measurement of step k is the pose of step k - d;
     /// the controller predicts over it (`docs/model.md`, section 6.1). 0 (default): none.
     pub latency: usize,
+    /// Declared measurement latency in seconds instead (`None`, the default: `latency`
+    /// applies): finite, >= 0, at most [`super::latency::MAX_LATENCY`] periods; a whole number
+    /// of periods (within [`super::latency::WHOLE_PERIODS`]) is the case above, and a
+    /// fractional `(d + f) dt` is compensated too. Not together with `latency > 0`.
+    pub latency_time: Option<f64>,
     /// Per-wheel torque limit known to the controller (N m; infinite, the default: none): the
     /// law is conditioned on a braking curve and the force scaled as a whole to respect it
     /// (`docs/model.md`, section 6.2).
@@ -163,6 +168,7 @@ impl Default for ControllerOptions {
             rejection: true,
             noise: Vector3::zeros(),
             latency: 0,
+            latency_time: None,
             torque_limit: f64::INFINITY,
             braking: None,
         }

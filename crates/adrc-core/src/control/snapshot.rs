@@ -8,20 +8,23 @@ use super::controller::Controller;
 use super::faults::FaultPolicy;
 use super::gains::{ControllerOptions, Gains};
 use super::kernel::{lanes, Lanes};
-use super::latency::{MAX_LATENCY, SLOTS};
+use super::latency::{Sums, MAX_LATENCY, SLOTS};
 use super::observer::ObserverKind;
 use crate::error::{AdrcError, Result};
 use crate::model::Robot;
 
 /// Version of the layout; bumped whenever it changes.
-pub const SNAPSHOT_VERSION: f64 = 6.0;
+pub const SNAPSHOT_VERSION: f64 = 7.0;
 /// Number of values in a snapshot.
 pub const SNAPSHOT_LEN: usize = 1 + 9 + 18 + 3 + 4 + 15 + 6 + 9 + 5 + 12 + TAIL;
 /// The values appended since version 3: the declared noise (3, version 4); the latency, the
 /// ring of sent forces oldest first and the last prediction (1 + 3 SLOTS + 6, version 5); the
 /// torque limit and the declared braking deceleration (1 + 3, version 6; infinite and NaN when
-/// off).
-const TAIL: usize = 3 + 1 + 3 * SLOTS + 6 + 4;
+/// off); the latency in seconds (NaN when given in periods), the window sums of the sent forces
+/// and their shadow (3 sums of 3 each), and the shadow's count (1 + 18 + 1, version 7).
+const TAIL: usize = 3 + 1 + 3 * SLOTS + 6 + 4 + 20;
+/// Offset of the torque limit from the start of the tail.
+const LIMIT_AT: usize = 4 + 3 * SLOTS + 6;
 
 fn push(out: &mut Vec<f64>, v: &Vector3<f64>) {
     out.extend_from_slice(v.as_slice());
@@ -128,7 +131,7 @@ impl Controller {
         }
         // Version 4: the options added since, at the end (the earlier offsets are unchanged).
         push(&mut out, &self.options.noise);
-        out.push(self.delay.periods as f64);
+        out.push(self.options.latency as f64);
         for row in self.delay.rows() {
             push(&mut out, &row);
         }
@@ -139,6 +142,15 @@ impl Controller {
             &mut out,
             &self.windup.declared().unwrap_or(Vector3::repeat(f64::NAN)),
         );
+        out.push(self.options.latency_time.unwrap_or(f64::NAN));
+        let d = &self.delay;
+        for v in [&d.sums.p, &d.sums.b, &d.sums.a1] {
+            push_lanes(&mut out, v);
+        }
+        for v in [&d.shadow.p, &d.shadow.b, &d.shadow.a1] {
+            push_lanes(&mut out, v);
+        }
+        out.push(d.count as f64);
         out
     }
 
@@ -191,6 +203,8 @@ impl Controller {
                 value: periods,
             });
         }
+        let lim = tail + LIMIT_AT;
+        let seconds = data[lim + 4];
         let mut c = Controller::new(
             robot,
             gains,
@@ -200,13 +214,10 @@ impl Controller {
                 rejection,
                 noise,
                 latency: periods as usize,
-                torque_limit: data[SNAPSHOT_LEN - 4],
+                latency_time: (!seconds.is_nan()).then_some(seconds),
+                torque_limit: data[lim],
                 braking: {
-                    let b = Vector3::new(
-                        data[SNAPSHOT_LEN - 3],
-                        data[SNAPSHOT_LEN - 2],
-                        data[SNAPSHOT_LEN - 1],
-                    );
+                    let b = Vector3::new(data[lim + 1], data[lim + 2], data[lim + 3]);
                     if b.iter().all(|x| x.is_nan()) {
                         None
                     } else {
@@ -282,16 +293,24 @@ impl Controller {
         c.fault_count = faults as u64;
         c.shaper.set_state(shaped, shaped_rate);
         let mut rd = Reader { data, at: tail + 4 };
-        for _ in 0..SLOTS {
-            let row = rd.v3();
-            c.delay.push(&lanes(&row));
-        }
+        let rows: [Vector3<f64>; SLOTS] = std::array::from_fn(|_| rd.v3());
         let (q, v) = (rd.v3(), rd.v3());
+        let mut rd = Reader { data, at: lim + 5 };
+        let mut sums = || {
+            let (p, b, a1) = (rd.v3(), rd.v3(), rd.v3());
+            Sums {
+                p: lanes(&p),
+                b: lanes(&b),
+                a1: lanes(&a1),
+            }
+        };
+        let (window, shadow) = (sums(), sums());
+        c.delay.restore(&rows, window, shadow, data[lim + 23])?;
         let finite = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite());
-        if !(c.delay.rows().all(|r| finite(&r)) && finite(&q) && finite(&v)) {
+        if !(finite(&q) && finite(&v)) {
             return Err(AdrcError::OutOfRange {
                 name: "state",
-                expected: "finite sent forces and prediction".into(),
+                expected: "a finite prediction".into(),
                 value: f64::NAN,
             });
         }
@@ -317,9 +336,37 @@ mod tests {
             braking: Some(Vector3::new(2.0, 2.0, 20.0)),
             ..boundary
         };
-        for opts in [ControllerOptions::default(), boundary, delayed] {
+        let fractional = ControllerOptions {
+            latency_time: Some(4.3e-3),
+            ..ControllerOptions::default()
+        };
+        for opts in [ControllerOptions::default(), boundary, delayed, fractional] {
             round_trip(opts);
         }
+    }
+
+    #[test]
+    fn window_sums_round_trip_after_the_forces_vanish() {
+        // Large forces, then exactly zero ones for less than d steps: the running sums still
+        // carry the rounding of the forces that left; the snapshot keeps them as they are.
+        let opts = ControllerOptions {
+            latency: 40,
+            ..Default::default()
+        };
+        let mut a = Controller::new(Robot::paper(), Gains::paper(), opts).unwrap();
+        let z = Vector3::zeros();
+        for k in 0..200 {
+            let y = Vector3::new(0.3 * (k as f64).sin(), -0.2, 0.05);
+            a.step(&y, &z, &z, &z);
+            a.set_applied_force(&Vector3::new(1e4 * (k as f64).cos(), 3e3, -7e2));
+        }
+        for _ in 0..30 {
+            a.step(&z, &z, &z, &z);
+            a.set_applied_force(&z);
+        }
+        let b = Controller::from_flat(&a.to_flat()).unwrap();
+        let bits = |c: &Controller| c.to_flat().iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&a), bits(&b));
     }
 
     fn round_trip(opts: ControllerOptions) {
@@ -342,5 +389,14 @@ mod tests {
         let mut bad = flat.clone();
         bad[1] = -1.0;
         assert!(Controller::from_flat(&bad).is_err());
+        if a.latency() > 0 {
+            // The window sums: finite, and a whole shadow count below d.
+            for (at, x) in [(SNAPSHOT_LEN - 19, f64::NAN), (SNAPSHOT_LEN - 1, 0.5)] {
+                let mut bad = flat.clone();
+                bad[at] = x;
+                let e = Controller::from_flat(&bad).unwrap_err().to_string();
+                assert!(e.contains("latency compensation"), "{e}");
+            }
+        }
     }
 }
