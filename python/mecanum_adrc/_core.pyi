@@ -722,6 +722,7 @@ def monte_carlo_trials(
     noise: _PerAxis | None = None,
     rolling: float = 0.5,
     ripple: float = 0.5,
+    delay: int = 0,
 ) -> dict[str, _F]:
     """Trials ``first .. first + trials`` of a seeded randomized run, in parallel with the GIL
     released; per-trial metrics. Use ``mecanum_adrc.montecarlo.monte_carlo``."""

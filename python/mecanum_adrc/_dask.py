@@ -1,6 +1,7 @@
-"""The Dask backend shared by :mod:`mecanum_adrc.sweep` and :mod:`mecanum_adrc.montecarlo`: a
-client from what the caller gave (an existing ``Client``, a scheduler address, or a worker count
-for a ``LocalCluster`` started here), and tasks run with retries, handled as they finish.
+"""The Dask backend shared by :mod:`mecanum_adrc.sweep`, :mod:`mecanum_adrc.montecarlo` and
+:mod:`mecanum_adrc.tuning`: a client from what the caller gave (an existing ``Client``, a
+scheduler address, or a worker count for a ``LocalCluster`` started here), and tasks run with
+retries, handled as they finish; and the command line's flags that ask for it.
 
 ``dask.distributed`` is the optional extra ``mecanum-adrc[dask]``; it is imported only when a
 Dask backend is asked for.
@@ -8,6 +9,7 @@ Dask backend is asked for.
 
 from __future__ import annotations
 
+import argparse
 import contextlib
 from collections.abc import Callable, Iterator, Mapping
 from typing import Any
@@ -15,7 +17,7 @@ from typing import Any
 from . import _validate
 from .exceptions import InvalidParameterError
 
-__all__ = ["client_for", "run_tasks", "session"]
+__all__ = ["backend_arguments", "client_for", "dask_requested", "run_tasks", "session"]
 
 #: What to install when dask.distributed is missing.
 DASK_EXTRA = "pip install 'mecanum-adrc[dask]'"
@@ -95,3 +97,26 @@ def run_tasks(
     except BaseException:
         client.cancel(list(futs))
         raise
+
+
+def backend_arguments(p: argparse.ArgumentParser) -> None:
+    """``--scheduler`` and ``--workers``: the Dask backends of the command line (``sweep``,
+    ``montecarlo``, ``tune``)."""
+    p.add_argument("--scheduler", metavar="ADDRESS", help="address of a running Dask scheduler")
+    p.add_argument(
+        "--workers",
+        type=int,
+        metavar="N",
+        help="run on a Dask LocalCluster of N single-threaded worker processes",
+    )
+
+
+def dask_requested(args: argparse.Namespace) -> bool:
+    """Whether ``--scheduler`` or ``--workers`` asks for Dask; both, or either with
+    ``--threads``, is an error naming the flag."""
+    if args.scheduler is not None and args.workers is not None:
+        raise InvalidParameterError("--workers: a local cluster, not with --scheduler")
+    dask = args.workers is not None or args.scheduler is not None
+    if dask and args.threads is not None:
+        raise InvalidParameterError("--threads: local threads, not with --workers/--scheduler")
+    return dask

@@ -6,6 +6,8 @@ Examples
     mecanum-adrc compare --plant paper --goal -0.3 0.3 0 --duration 3 --dt 5e-4
     mecanum-adrc config --dump my.toml && mecanum-adrc compare --config my.toml
     mecanum-adrc tune --plant paper --trials 4 --toml tuned.toml   (docs/tuning.md)
+    mecanum-adrc tune --config examples/tuned.toml --plant wheeled,paper \
+        --parametrization gains --include-baseline --optimizer optuna
 """
 
 from __future__ import annotations
@@ -21,7 +23,8 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn, TypeVar
 
-from . import __version__, logs, tuning
+from . import __version__, _tune_cli, logs
+from ._dask import backend_arguments, dask_requested
 from ._dask import session as dask_session
 from ._io import atomic_write_text, strict_dumps
 from .config import (
@@ -150,7 +153,7 @@ def _parser() -> argparse.ArgumentParser:
     m.add_argument("--seed", type=int, default=0, help="seed of the run (default 0)")
     m.add_argument("--threads", type=int, help="worker threads (default: one per core)")
     _controller_argument(m)
-    _backend_arguments(m)
+    backend_arguments(m)
     m.add_argument(
         "--chunk", type=int, metavar="N", help="trials per call into Rust (per Dask task)"
     )
@@ -209,7 +212,7 @@ def _parser() -> argparse.ArgumentParser:
     m.add_argument("--quiet", action="store_true", help="no tables and no progress bar")
 
     _sweep_parser(sub)
-    tuning.add_parser(sub)
+    _tune_cli.add_parser(sub)
 
     g = sub.add_parser("config", help="show or write the embedded default configuration")
     g.add_argument(
@@ -535,7 +538,7 @@ def _montecarlo(args: argparse.Namespace) -> int:
     if args.out is not None or args.plot is not None:
         require_matplotlib("montecarlo --plot" if args.plot is not None else "montecarlo --out")
     controllers = check_controllers(args.controller, "--controller")
-    dask = _dask_requested(args)
+    dask = dask_requested(args)
     cfg = load_config(args.config) if args.config else default_config()
     exp_kw = {k: getattr(args, k) for k in ("plant", "sensors") if getattr(args, k) is not None}
     cfg = dataclasses.replace(cfg, experiment=dataclasses.replace(cfg.experiment, **exp_kw))
@@ -622,28 +625,6 @@ def _montecarlo(args: argparse.Namespace) -> int:
     return _finish(args, t0, "figure", plot)
 
 
-def _backend_arguments(p: argparse.ArgumentParser) -> None:
-    """``--scheduler`` and ``--workers``: the Dask backends (``sweep``, ``montecarlo``)."""
-    p.add_argument("--scheduler", metavar="ADDRESS", help="address of a running Dask scheduler")
-    p.add_argument(
-        "--workers",
-        type=int,
-        metavar="N",
-        help="run on a Dask LocalCluster of N single-threaded worker processes",
-    )
-
-
-def _dask_requested(args: argparse.Namespace) -> bool:
-    """Whether ``--scheduler`` or ``--workers`` asks for Dask; both, or either with
-    ``--threads``, is an error naming the flag."""
-    if args.scheduler is not None and args.workers is not None:
-        raise InvalidParameterError("--workers: a local cluster, not with --scheduler")
-    dask = args.workers is not None or args.scheduler is not None
-    if dask and args.threads is not None:
-        raise InvalidParameterError("--threads: local threads, not with --workers/--scheduler")
-    return dask
-
-
 def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     """The ``sweep`` subcommand's arguments (docs/scale.md)."""
     s = sub.add_parser(
@@ -656,7 +637,7 @@ def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     s.add_argument("design", type=Path, help="TOML design file")
     s.add_argument("--out", type=Path, help="Parquet file of the rows (resumable)")
     s.add_argument("--json", type=Path, help="write the per-point summary to this JSON file")
-    _backend_arguments(s)
+    backend_arguments(s)
     s.add_argument("--threads", type=int, metavar="N", help="local threads (default: one per core)")
     s.add_argument("--quiet", action="store_true", help="no table and no progress bar")
 
@@ -664,7 +645,7 @@ def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
 def _sweep(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     design = load_design(args.design)
-    dask = _dask_requested(args)
+    dask = dask_requested(args)
     result = sweep(
         design,
         out=args.out,
@@ -721,7 +702,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "sweep":
             return _sweep(args)
         if args.command == "tune":
-            return tuning.run_cli(args)
+            return _tune_cli.run_cli(args)
         return _config(args)
     except KeyboardInterrupt:
         return _interrupted()

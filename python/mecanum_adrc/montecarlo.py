@@ -88,6 +88,12 @@ class Randomization:
         (``Multipliers.ripple``), wheeled plant only; default 0.5
         (``_core.DEFAULT_RANDOMIZATION_RIPPLE``). Both are drawn after every other draw of a
         trial, so that changing them leaves the other draws as they are.
+    delay : int
+        Delay of the measurement in whole control periods (>= 0; default 0): each trial measures
+        the plant's pose as its own sensors give it ``delay`` periods ago, plus the Gaussian
+        ``noise`` (on the wheeled plant on top of the sensor set's own delay). With the noise it
+        gives the paper plant, which has no sensor model, a tracker's measurement (e.g. 50 um,
+        0.5 mrad, 2 periods late); it draws nothing, so it leaves every draw as it is.
     """
 
     mass: float = 0.2
@@ -98,12 +104,15 @@ class Randomization:
     noise: tuple[float, float, float] = (1e-5, 1e-5, 1e-4)
     rolling: float = _core.DEFAULT_RANDOMIZATION_ROLLING
     ripple: float = _core.DEFAULT_RANDOMIZATION_RIPPLE
+    delay: int = 0
 
     def __post_init__(self) -> None:
         # Types only: the values (ranges, finiteness, lengths) are checked when a run uses them,
         # so that a Randomization can be built first and rejected by monte_carlo.
         for name in ("mass", "inertia", "friction", "motor", "rolling", "ripple"):
             _validate.real(getattr(self, name), name)
+        if isinstance(self.delay, bool) or not isinstance(self.delay, (int, np.integer)):
+            raise _validate.type_error("delay", "an integer (periods)", type(self.delay).__name__)
         for name in ("disturbance", "noise"):
             _validate.vector(getattr(self, name), name, None, finite=False)
 
@@ -320,11 +329,13 @@ def rust_trials(
     trials: int,
     threads: int | None,
     periods: int | None = None,
+    sensors: _core.Sensors | None = None,
 ) -> dict[str, np.ndarray]:
     """Trials ``first .. first + trials`` of one profile on a core plant: one call into Rust
     (``_core.monte_carlo_trials``, GIL released, ``threads`` rayon threads); the per-trial
     metric arrays (``rmse`` ... ``failed``). ``periods``: only the reference's first periods
-    (a check run)."""
+    (a check run). ``sensors``: the wheeled plant's sensor set instead of the experiment's
+    named one (the paper plant has none)."""
     exp = cfg.experiment
     _, ref = make_reference(profile, cfg)
     cut = slice(None) if periods is None else slice(periods)
@@ -334,7 +345,8 @@ def rust_trials(
     for name in ("disturbance", "noise"):  # read here, as plain tuples (the core checks values)
         widths[name] = tuple(_validate.vector(getattr(rnd, name), name, 3, finite=False))
     run: dict[str, Any] = {"trials": trials, "seed": seed, "first": first, "threads": threads}
-    plant = make_plant(exp.plant, cfg)  # nominal: the trials draw their truth around it
+    own = {} if sensors is None or exp.plant == "paper" else {"sensors": sensors}
+    plant = make_plant(exp.plant, cfg, **own)  # nominal: the trials draw their truth around it
     return _core.monte_carlo_trials(  # type: ignore[no-any-return]
         cfg.controller_for(controller, plant),
         plant,
@@ -349,18 +361,30 @@ def rust_trials(
 
 def run_trials(task: Mapping[str, Any]) -> dict[str, np.ndarray]:
     """One chunk of a Dask Monte-Carlo run, on a worker: trials ``first .. first + trials``
-    of ``task`` (config, profile, controller, randomization, seed, first, trials) in one Rust
-    thread, or one after another in this process for a Python plant."""
+    of ``task`` (config, profile, controller, randomization, seed, first, trials, and
+    optionally sensors: a sensor set instead of the experiment's named one) in one Rust
+    thread, or one after another in this process for a Python plant. Also the runner of a
+    sweep's or the tuner's chunks (:func:`mecanum_adrc.sweep.run_chunk`)."""
     cfg, rnd = task["config"], task["randomization"]
     profile, controller, seed = task["profile"], task["controller"], task["seed"]
     first, n = task["first"], task["trials"]
+    sensors = task.get("sensors")
     if cfg.experiment.plant in PYTHON_PLANTS:
         rows = [
-            _python_trial(cfg, profile, controller, seed, i, rnd) for i in range(first, first + n)
+            _python_trial(cfg, profile, controller, seed, i, rnd, sensors)
+            for i in range(first, first + n)
         ]
         return {k: np.stack([r[k] for r in rows]) for k in rows[0]}
     return rust_trials(
-        cfg, profile, rnd, controller=controller, seed=seed, first=first, trials=n, threads=1
+        cfg,
+        profile,
+        rnd,
+        controller=controller,
+        seed=seed,
+        first=first,
+        trials=n,
+        threads=1,
+        sensors=sensors,
     )
 
 
@@ -434,12 +458,20 @@ PYTHON_PLANTS = ("mujoco",)
 
 
 def _python_trial(
-    cfg: Config, profile: str, controller: str, seed: int, index: int, rnd: Randomization
+    cfg: Config,
+    profile: str,
+    controller: str,
+    seed: int,
+    index: int,
+    rnd: Randomization,
+    sensors: _core.Sensors | None = None,
 ) -> dict[str, np.ndarray]:
     """Trial ``index`` of a Python-plant run: its draws come from ``SeedSequence((seed,
     index))`` alone (mass, yaw inertia, floor friction, torque limit, sensor-noise seed), so the
-    result does not depend on which process runs it or in which order."""
+    result does not depend on which process runs it or in which order. ``sensors``: the plant's
+    sensor set instead of the experiment's named one."""
     exp = cfg.experiment
+    own = {} if sensors is None else {"sensors": sensors}
     rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence((seed, index))))
     u = rng.uniform(-1.0, 1.0, size=4)
     torque = _core.Motor().stall_wheel_torque(12.0)
@@ -451,6 +483,7 @@ def _python_trial(
         friction=0.7 * (1.0 + rnd.friction * u[2]),
         torque_limit=torque * (1.0 + rnd.motor * u[3]),
         seed=int(rng.integers(0, 2**63)),
+        **own,
     )
     prof, ref = make_reference(profile, cfg)
     res = simulate(
@@ -489,9 +522,9 @@ def _python_monte_carlo(
     """:func:`monte_carlo` for a plant written in Python: each trial in a worker process
     (``concurrent.futures.ProcessPoolExecutor``, ``workers`` of them, default one per core;
     1: in this process). Results are bit-identical whatever the worker count. The external
-    disturbance and the noise widths of ``rnd`` are not used (the plant's sensor model draws
-    the noise; no force input); ``peak_voltage`` is zero (torque-driven motors), as on the
-    plants without wheels."""
+    disturbance, the noise widths and the delay of ``rnd`` are not used (the plant's sensor
+    model draws the noise and delays the pose; no force input); ``peak_voltage`` is zero
+    (torque-driven motors), as on the plants without wheels."""
     args = [(cfg, profile, controller, seed, i, rnd) for i in range(trials)]
     rows: list[dict[str, np.ndarray]] = []
     if workers == 1:

@@ -24,6 +24,7 @@ and the package version as file metadata, and the parts are removed.
 from __future__ import annotations
 
 import concurrent.futures
+import dataclasses
 import json
 import math
 import os
@@ -44,7 +45,7 @@ from ._sweep_design import FIELDS, Design, apply_point, design_from_dict, load_d
 from .config import from_dict
 from .exceptions import InvalidParameterError
 from .labels import AXES
-from .montecarlo import PER_AXIS, SCALARS, Randomization, progress_bar, rust_trials
+from .montecarlo import PER_AXIS, PYTHON_PLANTS, SCALARS, Randomization, progress_bar, run_trials
 
 __all__ = [
     "FIELDS",
@@ -79,36 +80,53 @@ def _chunks(design: Design) -> list[tuple[int, int, int]]:
     return out
 
 
-def _task(design: Design, point: Mapping[str, Any], first: int, n: int) -> dict[str, Any]:
+def _task(
+    design: Design,
+    point: Mapping[str, Any],
+    first: int,
+    n: int,
+    sensors: _core.Sensors | None = None,
+) -> dict[str, Any]:
     """The plain-data description of one chunk (picklable, small)."""
-    return {
+    rnd = dataclasses.asdict(design.randomization)
+    rnd["disturbance"] = tuple(rnd["disturbance"])
+    rnd["noise"] = tuple(rnd["noise"])
+    task = {
         "config": design.config.to_dict(),
         "profile": design.profile,
-        "randomization": {
-            k: getattr(design.randomization, k) for k in ("mass", "inertia", "friction", "motor")
-        }
-        | {
-            "disturbance": tuple(design.randomization.disturbance),
-            "noise": tuple(design.randomization.noise),
-        },
+        "randomization": rnd,
         "point": dict(point),
         "seed": design.seed,
         "first": first,
         "trials": n,
     }
+    if sensors is not None:
+        task["sensors"] = sensors
+    return task
 
 
 def run_chunk(task: Mapping[str, Any]) -> dict[str, np.ndarray]:
-    """Run one chunk (see :func:`_task`) in Rust, one thread; the metric columns
-    (:data:`METRIC_COLUMNS`, float64, one entry per trial). Runs on a worker."""
+    """Run one chunk (see :func:`_task`): in Rust, one thread, on a core plant; one trial after
+    another in this process on a plant written in Python (``plant = "mujoco"``, the trials of
+    :func:`mecanum_adrc.montecarlo.monte_carlo`). The metric columns (:data:`METRIC_COLUMNS`,
+    float64, one entry per trial). Runs on a worker."""
     base = Design(
         config=from_dict(task["config"]),
         profile=task["profile"],
         randomization=Randomization(**task["randomization"]),
     )
     cfg, profile, rnd = apply_point(base, task["point"])
-    res = rust_trials(
-        cfg, profile, rnd, seed=task["seed"], first=task["first"], trials=task["trials"], threads=1
+    res = run_trials(
+        {
+            "config": cfg,
+            "profile": profile,
+            "controller": "adrc",
+            "randomization": rnd,
+            "seed": task["seed"],
+            "first": task["first"],
+            "trials": task["trials"],
+            "sensors": task.get("sensors"),
+        }
     )
     cols: dict[str, np.ndarray] = {}
     for k in PER_AXIS:
@@ -328,8 +346,19 @@ def read_results(path: str | os.PathLike[str]) -> tuple[Any, dict[str, Any]]:
 def _run_local(
     tasks: dict[int, dict[str, Any]], finished: Callable[[int, Any], None], threads: int
 ) -> None:
-    """Run the chunks on a pool of ``threads`` threads (each chunk one Rust thread)."""
-    pool = concurrent.futures.ThreadPoolExecutor(max_workers=threads)
+    """Run the chunks on a pool of ``threads`` threads (each chunk one Rust thread), or of
+    ``threads`` worker processes when a chunk's plant is written in Python (its trials hold the
+    GIL; as :func:`mecanum_adrc.montecarlo.monte_carlo` runs them); one process: in this one."""
+    python = any(t["config"]["experiment"]["plant"] in PYTHON_PLANTS for t in tasks.values())
+    if python and threads == 1:
+        for cid, task in tasks.items():
+            finished(cid, run_chunk(task))
+        return
+    pool: concurrent.futures.Executor
+    if python:
+        pool = concurrent.futures.ProcessPoolExecutor(max_workers=threads)
+    else:
+        pool = concurrent.futures.ThreadPoolExecutor(max_workers=threads)
     try:
         futs = {pool.submit(run_chunk, task): cid for cid, task in tasks.items()}
         for f in concurrent.futures.as_completed(futs):
@@ -345,19 +374,27 @@ def evaluate_points(
     backend: str = "local",
     workers: int | None = None,
     client: Any = None,
+    sensors: _core.Sensors | None = None,
 ) -> list[dict[str, np.ndarray]]:
     """The metric columns (:data:`METRIC_COLUMNS`, one entry per trial) of ``design.trials``
     trials at each of ``points`` (field to value, as :meth:`Design.points` gives them), on the
     backends of :func:`sweep`, in memory; the caller checks the points (``point_objects``).
     Trial ``i`` of every point is seeded from ``(design.seed, i)``, so the result depends on the
-    points alone (used by :mod:`mecanum_adrc.tuning` to evaluate a generation of candidates)."""
+    points alone (used by :mod:`mecanum_adrc.tuning` to evaluate a generation of candidates).
+    A plant written in Python (MuJoCo) runs its chunks in ``workers`` processes locally (default
+    one per core). ``sensors``: the wheeled or MuJoCo plant's sensor set instead of the
+    experiment's named one."""
     _validate.option(backend, "backend", ("local", "dask"))
+    if not points:
+        return []
     chunks = [
         (p, first, min(design.chunk, design.trials - first))
         for p in range(len(points))
         for first in range(0, design.trials, design.chunk)
     ]
-    tasks = {cid: _task(design, points[p], first, n) for cid, (p, first, n) in enumerate(chunks)}
+    tasks = {
+        cid: _task(design, points[p], first, n, sensors) for cid, (p, first, n) in enumerate(chunks)
+    }
     parts: dict[int, dict[str, np.ndarray]] = {}
 
     def finished(cid: int, cols: dict[str, np.ndarray]) -> None:

@@ -43,7 +43,7 @@ pub mod n {
     names!(
         acc, acc_ref, amplitude, anti_windup, back_emf_constant, bandwidth, battery_voltage,
         body_twist, braking, breakaway, c1, c2, c3, compensation_fraction, contact, contact_friction,
-        controller_bandwidth, coulomb_friction, cutoff, d1, d2, disturbance, dt, dt_max, dt_min,
+        controller_bandwidth, coulomb_friction, cutoff, d1, d2, delay, disturbance, dt, dt_max, dt_min,
         efficiency, filter_ratio, first, friction, friction_compensation, friction_error,
         friction_smoothing, full, gains, gear_ratio, goal, gravity, held_scale, imu_bias,
         imu_noise, inertia, innovation_gate, integrator, k, k1, k2, latency, mass, mass_error, motor,

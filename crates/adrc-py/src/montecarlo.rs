@@ -16,10 +16,10 @@ use crate::plant::PlantArg;
     seed=Count::of(0), first=Count::of(0), threads=None, mass=Real::of(0.0),
     inertia=Real::of(0.0), friction=Real::of(0.0), motor=Real::of(0.0),
     disturbance=None, noise=None, rolling=Real::of(Randomization::DEFAULT_ROLLING),
-    ripple=Real::of(Randomization::DEFAULT_RIPPLE)),
+    ripple=Real::of(Randomization::DEFAULT_RIPPLE), delay=Count::of(0)),
     text_signature = "(controller, plant, pos, vel, acc, *, start, goal, held_scale, trials, \
     seed=0, first=0, threads=None, mass=0.0, inertia=0.0, friction=0.0, motor=0.0, \
-    disturbance=None, noise=None, rolling=0.5, ripple=0.5)")]
+    disturbance=None, noise=None, rolling=0.5, ripple=0.5, delay=0)")]
 #[allow(clippy::too_many_arguments)]
 pub fn monte_carlo_trials<'py>(
     py: Python<'py>,
@@ -43,6 +43,7 @@ pub fn monte_carlo_trials<'py>(
     noise: Option<PerAxis<n::noise>>,
     rolling: Real<n::rolling>,
     ripple: Real<n::ripple>,
+    delay: Count<n::delay>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let mv = core(Move::new(start.0, goal.0, held_scale.0))?;
     let rnd = core(
@@ -54,7 +55,8 @@ pub fn monte_carlo_trials<'py>(
             disturbance.map_or([0.0; 3], |d| d.0),
             noise.map_or([0.0; 3], |x| x.0),
         )
-        .and_then(|r| r.with_rolling(rolling.0, ripple.0)),
+        .and_then(|r| r.with_rolling(rolling.0, ripple.0))
+        .and_then(|r| r.with_delay(delay.0)),
     )?;
     let (ctrl, prototype) = (controller.0, plant.0);
     let (p, v, a) = (pos.0, vel.0, acc.0);

@@ -278,7 +278,7 @@ where
 }
 
 /// Randomized trials of `controller` on plants drawn around `prototype` by `randomization`
-/// (its ranges, then Gaussian measurement noise): the trial builder of every plant kind, one
+/// (its ranges, then Gaussian measurement noise and the measurement delay): the trial builder of every plant kind, one
 /// `match` per run. Trial `i` is the same whatever `first`, `trials` and `threads`.
 ///
 /// # Errors
@@ -302,7 +302,8 @@ pub fn monte_carlo_randomized<C: Control + Clone + Sync>(
             let (robot, base, dt) = (*p.robot(), p.config().clone(), p.dt());
             monte_carlo(first, trials, seed, threads, reference, mv, |rng, _| {
                 let (cfg, noise_seed) = randomization.draw_paper(&robot, &base, rng)?;
-                let plant = Noisy::new(PaperPlant::new(&robot, cfg, dt)?, noise, noise_seed)?;
+                let plant = Noisy::new(PaperPlant::new(&robot, cfg, dt)?, noise, noise_seed)?
+                    .with_delay(randomization.delay)?;
                 Ok((controller.clone(), plant))
             })
         }
@@ -310,7 +311,8 @@ pub fn monte_carlo_randomized<C: Control + Clone + Sync>(
             let (robot, base, dt) = (*p.robot(), *p.config(), p.dt());
             monte_carlo(first, trials, seed, threads, reference, mv, |rng, _| {
                 let (cfg, noise_seed) = randomization.draw_wheeled_trial(&base, rng);
-                let plant = Noisy::new(WheeledPlant::new(&robot, cfg, dt)?, noise, noise_seed)?;
+                let plant = Noisy::new(WheeledPlant::new(&robot, cfg, dt)?, noise, noise_seed)?
+                    .with_delay(randomization.delay)?;
                 Ok((controller.clone(), plant))
             })
         }

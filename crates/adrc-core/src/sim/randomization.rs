@@ -42,6 +42,9 @@ pub struct Randomization {
     pub rolling: f64,
     /// Roller ripple amplitude times `(1 + u)`, `u ~ U(-ripple, ripple)`; the wheeled plant only.
     pub ripple: f64,
+    /// Delay of the measurement in whole control periods (with the noise: the plant's
+    /// measurement `delay` periods ago plus the noise); 0 by default.
+    pub delay: usize,
 }
 
 impl Randomization {
@@ -77,7 +80,28 @@ impl Randomization {
             noise: noise.into(),
             rolling: 0.0,
             ripple: 0.0,
+            delay: 0,
         })
+    }
+
+    /// With the measurement delayed by `delay` whole periods (at most
+    /// [`crate::plant::noisy::MAX_DELAY`]).
+    ///
+    /// # Errors
+    /// [`AdrcError`] naming `delay`.
+    pub fn with_delay(mut self, delay: u64) -> Result<Self> {
+        let max = crate::plant::noisy::MAX_DELAY;
+        match usize::try_from(delay) {
+            Ok(d) if d <= max => {
+                self.delay = d;
+                Ok(self)
+            }
+            _ => Err(AdrcError::OutOfRange {
+                name: "delay",
+                expected: format!("an integer in [0, {max}] periods"),
+                value: delay as f64,
+            }),
+        }
     }
 
     /// Default half-width of the rolling resistance: 50 % (the measured means vary by more
