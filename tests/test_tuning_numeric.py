@@ -381,6 +381,22 @@ def test_the_paper_plant_measures_the_sensor_sets_noise_and_delay() -> None:
     assert undelayed.baseline_cost != direct.baseline_cost
 
 
+def test_a_configurations_sensors_section_is_the_sensors_argument() -> None:
+    """A configuration with ``[sensors]`` (and the preset) means what ``sensors=`` means: the
+    same trials on the wheeled and the paper plant."""
+    from mecanum_adrc.config import SensorConfig
+
+    cfg = _declared(_small("wheeled", 1.0, gains=CANDIDATE, sensors="tracker"))
+    fields = ("tracker_noise", "imu_noise", "imu_bias", "encoder_counts", "speed_window", "delay")
+    from_file = dataclasses.replace(
+        cfg, sensors=SensorConfig(**{k: getattr(TRACKER, k) for k in fields})
+    )
+    kw = {"plants": "wheeled,paper", "parameters": ("wn",), "trials": 2, "maxiter": 0}
+    a = tune(from_file, popsize=1, **kw)
+    b = tune(cfg, sensors=TRACKER, popsize=1, **kw)
+    assert a.baseline_cost == b.baseline_cost and a.evaluations == b.evaluations
+
+
 def test_evaluate_points_keeps_every_randomization_field() -> None:
     """A sweep's chunk carries the whole randomization (rolling, ripple, delay too)."""
     cfg = _small("wheeled", 1.0, sensors="ideal")

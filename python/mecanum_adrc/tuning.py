@@ -503,10 +503,13 @@ def tune(
         Declared measurement noise (m, m, rad) for the bandwidth parametrization's C3
         (:meth:`Gains.tune`).
     sensors : Sensors, optional
-        The robot's pose sensors instead of the experiment's named set: the wheeled and MuJoCo
-        plants measure with them; the paper plant, which has no sensor model, gets their noise
-        (tracker x, y, IMU theta; source "tracker" only) and delay on top of the
-        randomization's Gaussian noise and delay (:class:`Randomization`).
+        The robot's pose sensors instead of the configuration's (:meth:`Config.make_sensors`:
+        the named set ``experiment.sensors`` with ``[sensors]``' parameters): the wheeled and
+        MuJoCo plants measure with them; the paper plant, which has no sensor model, gets their
+        noise (tracker x, y, IMU theta; source "tracker" only) and delay on top of the
+        randomization's Gaussian noise and delay (:class:`Randomization`). Left out, a
+        configuration that sets ``[sensors]`` gives them, so a file means the same here as in
+        ``compare`` and ``montecarlo`` (and on the paper plant too).
     trials : int
         Monte-Carlo trials per candidate and plant (>= 1).
     seed : int
@@ -596,6 +599,8 @@ def tune(
     _validate.instance(rnd, "randomization", Randomization, "a Randomization")
     if sensors is not None:
         _validate.instance(sensors, "sensors", _core.Sensors, "a Sensors")
+    elif cfg.sensors.given():
+        sensors = cfg.make_sensors()
     _validate.option(backend, "backend", ("local", "dask"))
     if workers is not None:
         workers = _validate.count(workers, "workers", 1)
