@@ -10,6 +10,8 @@ asserted where it is met: with the exact pose, with row (b)'s declared tracker, 
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from paths import load_script
@@ -129,3 +131,24 @@ def test_table_and_markers_round_trip(measured):
     assert acceptance.committed(out) == table
     with pytest.raises(ValueError, match="markers"):
         acceptance.committed("no markers")
+
+
+def test_monte_carlo_row_on_the_mujoco_plant_at_reduced_trials():
+    """A second plant for row (d): 4 MuJoCo trials of the same randomization (about 1.5 s
+    each), with the exact pose and with row (b)'s tracker declared: no heading lost, p95 RMSE
+    within the target."""
+    pytest.importorskip("mujoco")
+    exact = dataclasses.replace(
+        CFG, experiment=dataclasses.replace(CFG.experiment, plant="mujoco", sensors="ideal")
+    )
+    tracker = acceptance.tracker_config(CFG)
+    tracker = dataclasses.replace(
+        tracker, experiment=dataclasses.replace(tracker.experiment, plant="mujoco")
+    )
+    for cfg in (exact, tracker):
+        mc = acceptance.monte_carlo(
+            cfg, profile="cubic", trials=4, randomization=acceptance.RANDOMIZATION
+        )
+        assert mc.failures == 0
+        s = mc.summary()
+        assert max(s["rmse_x"]["p95"], s["rmse_y"]["p95"]) <= ISSUE["montecarlo"]["p95 RMSE x, y"]
