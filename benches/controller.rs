@@ -142,7 +142,7 @@ fn bench(c: &mut Criterion) {
     // Latency compensation (docs/model.md 6.1): 2, 20 and 64 periods declared.
     for latency in [2, 20, 64] {
         let opts = ControllerOptions {
-            latency,
+            latency: Some(latency),
             ..Default::default()
         };
         let mut ctrl = Controller::new(robot, gains, opts).unwrap();

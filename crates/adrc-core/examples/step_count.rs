@@ -29,9 +29,9 @@ fn main() {
         .strip_prefix("ctrl_latency_")
         .map_or(0.0, |d| d.parse().expect("ctrl_latency_<periods>"));
     let (latency, latency_time) = if periods.fract() == 0.0 {
-        (periods as usize, None)
+        (Some(periods as usize), None)
     } else {
-        (0, Some(periods * 1e-3))
+        (None, Some(periods * 1e-3))
     };
     let opts = ControllerOptions {
         observer,

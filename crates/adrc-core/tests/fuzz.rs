@@ -275,7 +275,7 @@ proptest! {
         let _ = Butterworth3::new(wc, dt);
         let r = robot.clone().unwrap_or_default();
         let g = gains.clone().unwrap_or_default();
-        let _ = Controller::new(r, g, ControllerOptions { dt, observer: k, rejection, noise: Vector3::zeros(), latency: 0, latency_time: None, torque_limit: f64::INFINITY, braking: None });
+        let _ = Controller::new(r, g, ControllerOptions { dt, observer: k, rejection, noise: Vector3::zeros(), latency: None, latency_time: None, torque_limit: f64::INFINITY, braking: None });
         let _ = ObserverGains::new(ga.0, ga.1, ga.2);
         let raw = ObserverGains { c1: ga.0.into(), c2: ga.1.into(), c3: ga.2.into() };
         if let Ok(mut o) = Observer::new(&r, raw, dt, k) {
@@ -329,7 +329,7 @@ proptest! {
     ) {
         let r = robot_from(ra).unwrap_or_default();
         let g = gains_from(ga).unwrap_or_default();
-        let opts = ControllerOptions { dt, observer: k, rejection: true, noise: Vector3::zeros(), latency: 0, latency_time: None, torque_limit: f64::INFINITY, braking: None };
+        let opts = ControllerOptions { dt, observer: k, rejection: true, noise: Vector3::zeros(), latency: None, latency_time: None, torque_limit: f64::INFINITY, braking: None };
         let Ok(mut c) = Controller::new(r, g, opts) else { return Ok(()) };
         for (y, p, v, a, t) in steps {
             let _ = c.step_at(&y.into(), &p.into(), &v.into(), &a.into(), t);
@@ -342,7 +342,7 @@ proptest! {
     /// any values: refused or accepted, never a panic; an accepted controller round-trips.
     #[test]
     fn new_options_never_panic(
-        noise in any3(), latency in 0usize..80, limit in ANY, braking in proptest::option::of(any3()),
+        noise in any3(), latency in proptest::option::of(0usize..80), limit in ANY, braking in proptest::option::of(any3()),
         boundary in any::<bool>(), latency_time in proptest::option::of(prop_oneof![ANY, 0.0f64..0.07]),
         steps in prop::collection::vec((any3(), any3(), proptest::option::of(ANY)), 1..12),
     ) {
@@ -427,7 +427,7 @@ proptest! {
         ra in robot_args(), ga in gain_args(), dt in loose(), k in kind(), y in bounded3(1.0),
     ) {
         let (Ok(r), Ok(g)) = (robot_from(ra), gains_from(ga)) else { return Ok(()) };
-        let opts = ControllerOptions { dt, observer: k, rejection: true, noise: Vector3::zeros(), latency: 0, latency_time: None, torque_limit: f64::INFINITY, braking: None };
+        let opts = ControllerOptions { dt, observer: k, rejection: true, noise: Vector3::zeros(), latency: None, latency_time: None, torque_limit: f64::INFINITY, braking: None };
         let Ok(mut c) = Controller::new(r, g, opts)
         else { return Ok(()) };
         prop_assert!(all_finite(&controller_outputs(&c)));
@@ -574,7 +574,7 @@ proptest! {
             (prop_oneof![Just(Vector3::zeros()), bounded3(1e3)], bounded3(1e3), bounded3(1e3),
              bounded3(1e3), 0.0..5.0f64), 1..40),
     ) {
-        let opts = ControllerOptions { dt, observer: k, rejection: true, noise: Vector3::zeros(), latency: 0, latency_time: None, torque_limit: f64::INFINITY, braking: None };
+        let opts = ControllerOptions { dt, observer: k, rejection: true, noise: Vector3::zeros(), latency: None, latency_time: None, torque_limit: f64::INFINITY, braking: None };
         let Ok(mut c) = Controller::new(r, g, opts)
         else { return Ok(()) };
         let mut t = 0.0;

@@ -36,7 +36,7 @@ fn run(
     let dt = 1e-3;
     let opts = ControllerOptions {
         rejection: false,
-        latency,
+        latency: Some(latency),
         ..Default::default()
     };
     let gains = Gains::from_bandwidth([20.0; 3], [1.0; 3]).unwrap();
@@ -88,7 +88,7 @@ fn compensated_delay_gives_the_true_pose_and_the_undelayed_loop() {
 #[test]
 fn latency_is_checked() {
     let opts = ControllerOptions {
-        latency: 65,
+        latency: Some(65),
         ..Default::default()
     };
     let e = Controller::new(Robot::paper(), Gains::paper(), opts).unwrap_err();
@@ -230,7 +230,7 @@ fn fractional_delay_is_predicted_exactly() {
 fn latency_time_is_checked_and_reported() {
     let c = |latency: usize, t: Option<f64>| {
         let opts = ControllerOptions {
-            latency,
+            latency: (latency > 0).then_some(latency), // 0: not declared in periods
             latency_time: t,
             ..Default::default()
         };

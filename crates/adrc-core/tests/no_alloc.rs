@@ -43,7 +43,7 @@ fn controller_and_plant_steps_do_not_allocate() {
                 let opts = ControllerOptions {
                     observer,
                     noise,
-                    latency,
+                    latency: (latency > 0).then_some(latency), // 0: not declared in periods
                     latency_time,
                     torque_limit: if latency > 0 { 1.5 } else { f64::INFINITY },
                     ..Default::default()

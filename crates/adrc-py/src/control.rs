@@ -125,12 +125,6 @@ impl PyController {
         torque_limit: Option<Limit<n::torque_limit>>,
         braking: Option<PerAxis<n::braking>>,
     ) -> PyResult<Self> {
-        if let (Some(_), Some(t)) = (&latency, &latency_time) {
-            // Declared twice (even as latency=0): refused by name, as the core refuses it.
-            return Err(
-                crate::errors::PyAdrcError(adrc_core::control::latency::both_given(t.0)).into(),
-            );
-        }
         let robot = robot.map_or_else(Robot::paper, |r| r.0);
         let gains = gains.map_or_else(Gains::default, |g| g.0);
         let options = ControllerOptions {
@@ -139,7 +133,7 @@ impl PyController {
             rejection: rejection.is_none_or(|r| r.0),
             noise: noise.map_or([0.0; 3], |x| x.0).into(),
             // A count beyond usize is beyond the core's limit too: it refuses it by name.
-            latency: latency.map_or(0, |x| usize::try_from(x.0).unwrap_or(usize::MAX)),
+            latency: latency.map(|x| usize::try_from(x.0).unwrap_or(usize::MAX)),
             latency_time: latency_time.map(|x| x.0),
             torque_limit: torque_limit.map_or(f64::INFINITY, |x| x.0),
             braking: braking.map(|b| b.0.into()),

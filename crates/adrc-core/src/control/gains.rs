@@ -136,8 +136,9 @@ pub struct ControllerOptions {
     pub noise: Vector3<f64>,
     /// Declared measurement latency (whole control periods, at most
     /// [`super::latency::MAX_LATENCY`]): the measurement of step k is the pose of step k - d;
-    /// the controller predicts over it (`docs/model.md`, section 6.1). 0 (default): none.
-    pub latency: usize,
+    /// the controller predicts over it (`docs/model.md`, section 6.1). `None` (default) or
+    /// `Some(0)`: none.
+    pub latency: Option<usize>,
     /// Declared measurement latency in seconds instead (`None`, the default: `latency`
     /// applies): finite, >= 0, at most [`super::latency::MAX_LATENCY`] periods; a whole number
     /// of periods (within [`super::latency::WHOLE_PERIODS`]) is the case above, and a
@@ -186,7 +187,7 @@ impl Default for ControllerOptions {
             observer: ObserverKind::DEFAULT,
             rejection: true,
             noise: Vector3::zeros(),
-            latency: 0,
+            latency: None,
             latency_time: None,
             torque_limit: f64::INFINITY,
             braking: None,

@@ -97,12 +97,13 @@ fn too_long(seconds: f64, dt: f64) -> AdrcError {
 /// The declared latency of a controller's options as `(d, f)` (see [`latency_time`]).
 ///
 /// # Errors
-/// As [`latency`] and [`latency_time`]; both given (`periods > 0` and `seconds`): [`both_given`].
-pub fn declared(periods: usize, seconds: Option<f64>, dt: f64) -> Result<(usize, f64)> {
-    match seconds {
-        None => latency(periods).map(|d| (d, 0.0)),
-        Some(s) if periods > 0 => Err(both_given(s)),
-        Some(s) => latency_time(s, dt),
+/// As [`latency`] and [`latency_time`]; both given (even `periods = Some(0)`):
+/// [`both_given`].
+pub fn declared(periods: Option<usize>, seconds: Option<f64>, dt: f64) -> Result<(usize, f64)> {
+    match (periods, seconds) {
+        (Some(_), Some(s)) => Err(both_given(s)),
+        (None, Some(s)) => latency_time(s, dt),
+        (p, None) => latency(p.unwrap_or(0)).map(|d| (d, 0.0)),
     }
 }
 
@@ -677,10 +678,17 @@ mod tests {
             let e = latency_time(bad, 1e-3).unwrap_err().to_string();
             assert!(e.starts_with("latency_time") && e.contains(what), "{e}");
         }
-        let e = declared(2, Some(2e-3), 1e-3).unwrap_err().to_string();
-        assert!(
-            e.starts_with("latency_time") && e.contains("latency (periods)"),
-            "{e}"
-        );
+        for periods in [2, 0] {
+            // Declared twice, even as Some(0): refused by name.
+            let e = declared(Some(periods), Some(2e-3), 1e-3)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.starts_with("latency_time") && e.contains("latency (periods)"),
+                "{e}"
+            );
+        }
+        assert_eq!(declared(None, None, 1e-3).unwrap(), (0, 0.0));
+        assert_eq!(declared(Some(0), None, 1e-3).unwrap(), (0, 0.0));
     }
 }

@@ -131,7 +131,7 @@ impl Controller {
         }
         // Version 4: the options added since, at the end (the earlier offsets are unchanged).
         push(&mut out, &self.options.noise);
-        out.push(self.options.latency as f64);
+        out.push(self.options.latency.unwrap_or(0) as f64);
         for row in self.delay.rows() {
             push(&mut out, &row);
         }
@@ -213,7 +213,8 @@ impl Controller {
                 observer,
                 rejection,
                 noise,
-                latency: periods as usize,
+                // One declaration, as it was made: seconds, or whole periods (0: none).
+                latency: (seconds.is_nan() && periods > 0.0).then_some(periods as usize),
                 latency_time: (!seconds.is_nan()).then_some(seconds),
                 torque_limit: data[lim],
                 braking: {
@@ -331,7 +332,7 @@ mod tests {
             ..Default::default()
         };
         let delayed = ControllerOptions {
-            latency: 7,
+            latency: Some(7),
             torque_limit: 1.5,
             braking: Some(Vector3::new(2.0, 2.0, 20.0)),
             ..boundary
@@ -350,7 +351,7 @@ mod tests {
         // Large forces, then exactly zero ones for less than d steps: the running sums still
         // carry the rounding of the forces that left; the snapshot keeps them as they are.
         let opts = ControllerOptions {
-            latency: 40,
+            latency: Some(40),
             ..Default::default()
         };
         let mut a = Controller::new(Robot::paper(), Gains::paper(), opts).unwrap();
