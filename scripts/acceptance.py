@@ -45,7 +45,7 @@ import numpy as np
 import mecanum_adrc as ma
 from mecanum_adrc import metrics
 from mecanum_adrc._build import make_plant, make_reference
-from mecanum_adrc.config import Config, SensorConfig, load_config
+from mecanum_adrc.config import Config, load_config
 from mecanum_adrc.montecarlo import Randomization, monte_carlo
 from mecanum_adrc.simulation import ClippedWheelTorques, PlantWrapper
 
@@ -221,12 +221,10 @@ def tracker_config(cfg: Config) -> Config:
     """``cfg`` measuring with row (b)'s sensors on the wheeled plant (``[sensors]``: tracker,
     50 um / 0.5 mrad, no IMU bias, fine encoders, a 2-period delay) and declaring them as row
     (b) does (``[controller]``: boundary observer, the noise, ``latency = 2``)."""
-    fields = ("tracker_noise", "imu_noise", "imu_bias", "encoder_counts", "speed_window", "delay")
-    s = noisy_sensors()
+    cfg = cfg.with_sensors(noisy_sensors())
     return dataclasses.replace(
         cfg,
-        experiment=dataclasses.replace(cfg.experiment, plant="wheeled", sensors="tracker"),
-        sensors=SensorConfig(**{k: getattr(s, k) for k in fields}),
+        experiment=dataclasses.replace(cfg.experiment, plant="wheeled"),
         controller=dataclasses.replace(
             cfg.controller, observer="boundary", noise=NOISE, latency=DELAY
         ),

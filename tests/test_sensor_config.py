@@ -163,3 +163,11 @@ def test_a_sweep_varies_the_sensor_parameters():
     assert d2.config.sensors.delay == 3
     with pytest.raises(TypeError, match="sensors.speed_window must be an integer"):
         design_from_dict({"grid": {"sensors.speed_window": [2.5]}})
+
+
+@pytest.mark.parametrize("preset", ["odometry_imu", "tracker", "odometry", "ideal"])
+def test_with_sensors_gives_the_sensor_set_back(preset):
+    s = make_sensors(preset, SensorConfig(tracker_noise=7e-5, delay=3))
+    cfg = default_config().with_sensors(s)
+    assert _fields(cfg.make_sensors()) == _fields(s)
+    assert from_dict(cfg.to_dict()).make_sensors() == s  # and through the file

@@ -384,12 +384,11 @@ def test_the_paper_plant_measures_the_sensor_sets_noise_and_delay() -> None:
 def test_a_configurations_sensors_section_is_the_sensors_argument() -> None:
     """A configuration with ``[sensors]`` (and the preset) means what ``sensors=`` means: the
     same trials on the wheeled and the paper plant."""
-    from mecanum_adrc.config import SensorConfig
+    from mecanum_adrc.config import SENSOR_KEYS, SensorConfig
 
     cfg = _declared(_small("wheeled", 1.0, gains=CANDIDATE, sensors="tracker"))
-    fields = ("tracker_noise", "imu_noise", "imu_bias", "encoder_counts", "speed_window", "delay")
     from_file = dataclasses.replace(
-        cfg, sensors=SensorConfig(**{k: getattr(TRACKER, k) for k in fields})
+        cfg, sensors=SensorConfig(**{k: getattr(TRACKER, k) for k in SENSOR_KEYS})
     )
     kw = {"plants": "wheeled,paper", "parameters": ("wn",), "trials": 2, "maxiter": 0}
     a = tune(from_file, popsize=1, **kw)
@@ -487,12 +486,14 @@ def test_mujoco_candidates_run_the_monte_carlo_trials_in_processes() -> None:
 
 
 def test_mujoco_with_a_sensor_set() -> None:
-    """``sensors`` reaches the MuJoCo plant's trials (the runner of the tuner's candidates):
-    the tracker's noise changes the metrics, and the same sensor set gives the same ones."""
+    """A sensor set (``Config.with_sensors``) reaches the MuJoCo plant's trials (the runner of
+    the tuner's candidates): the tracker's noise changes the metrics, and the same sensor set
+    gives the same ones."""
     pytest.importorskip("mujoco")
     design = Design(config=_mujoco_cfg(), trials=1, seed=2, chunk=1)
     ideal = evaluate_points(design, [{}], workers=1)[0]
-    noisy = [evaluate_points(design, [{}], workers=1, sensors=TRACKER)[0] for _ in range(2)]
+    tracked = dataclasses.replace(design, config=_mujoco_cfg().with_sensors(TRACKER))
+    noisy = [evaluate_points(tracked, [{}], workers=1)[0] for _ in range(2)]
     assert ideal["rmse_x"][0] != noisy[0]["rmse_x"][0]
     for k, v in noisy[0].items():
         np.testing.assert_array_equal(v, noisy[1][k])

@@ -12,10 +12,19 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from . import _core, _validate
+from . import _core
 from ._dask import backend_arguments, dask_requested
 from ._io import atomic_write_text
-from .config import PLANTS, PROFILE_ORDER, SENSORS, default_config, load_config
+from .config import (
+    PLANTS,
+    PROFILE_ORDER,
+    SENSOR_KEYS,
+    SENSORS,
+    SensorConfig,
+    default_config,
+    load_config,
+    make_sensors,
+)
 from .exceptions import InvalidParameterError
 from .tuning import (
     AGGREGATES,
@@ -31,15 +40,10 @@ from .tuning import (
 __all__ = ["add_parser", "run_cli", "sensor_set"]
 
 
-#: The ``--sensor KEY=VALUE`` keys: the fields of :class:`Sensors` and their types.
-_SENSOR_KEYS: dict[str, type] = {
-    "source": str,
-    "tracker_noise": float,
-    "imu_noise": float,
-    "imu_bias": float,
-    "encoder_counts": int,
-    "speed_window": int,
-    "delay": int,
+#: The ``--sensor KEY=VALUE`` keys: ``source`` (the preset) and the ``[sensors]`` parameters,
+#: with their types.
+_SENSOR_KEYS: dict[str, type] = {"source": str} | {
+    k: int if k in ("encoder_counts", "speed_window", "delay") else float for k in SENSOR_KEYS
 }
 
 
@@ -47,9 +51,7 @@ def sensor_set(name: str, items: Sequence[str]) -> _core.Sensors:
     """The sensor set ``name`` (one of :data:`~mecanum_adrc.config.SENSORS`) with the fields of
     ``items`` (``"KEY=VALUE"``, the keyword arguments of :class:`Sensors`) changed; one-line
     errors naming ``--sensor``."""
-    _validate.option(name, "sensors", SENSORS)
-    base = _core.Sensors.ideal() if name == "ideal" else _core.Sensors(source=name)
-    fields: dict[str, Any] = {k: getattr(base, k) for k in _SENSOR_KEYS}
+    fields: dict[str, Any] = {}
     for item in items:
         key, sep, text = item.partition("=")
         key = key.strip()
@@ -64,7 +66,8 @@ def sensor_set(name: str, items: Sequence[str]) -> _core.Sensors:
                 f"--sensor {key}: not {'an integer' if _SENSOR_KEYS[key] is int else 'a number'}"
                 f": {text.strip()!r}"
             ) from None
-    return _core.Sensors(**fields)
+    preset = fields.pop("source", name)  # a source given: that preset, else the named one
+    return make_sensors(preset, SensorConfig(**fields))
 
 
 def add_parser(sub: Any) -> None:

@@ -506,9 +506,9 @@ def _model_arguments(p: argparse.ArgumentParser) -> None:
 def _with_sensors(cfg: Config, args: argparse.Namespace) -> Config:
     """``cfg`` with the sensor parameters given on the command line (``--tracker-noise`` ...)
     replacing those of its ``[sensors]``; checked now, the message naming the flag."""
-    names = {"tracker_noise": "tracker_noise", "imu_noise": "imu_noise"}
-    names.update(imu_bias="imu_bias", delay="sensor_delay")
-    given = {k: getattr(args, a) for k, a in names.items() if getattr(args, a, None) is not None}
+    flags = {"tracker_noise": "tracker_noise", "imu_noise": "imu_noise", "imu_bias": "imu_bias"}
+    flags["delay"] = "sensor_delay"  # [sensors] key: the --flag's attribute
+    given = {k: getattr(args, a) for k, a in flags.items() if getattr(args, a, None) is not None}
     if not given:
         return cfg
     new = dataclasses.replace(cfg, sensors=dataclasses.replace(cfg.sensors, **given))

@@ -273,6 +273,17 @@ class Config:
         with ``[sensors]``' parameters (:func:`make_sensors`)."""
         return make_sensors(self.experiment.sensors, self.sensors)
 
+    def with_sensors(self, sensors: _core.Sensors) -> Config:
+        """This configuration measuring with ``sensors``: its source as the preset
+        ``experiment.sensors`` and every parameter in ``[sensors]``, so that
+        :meth:`make_sensors` gives ``sensors`` back."""
+        _validate.instance(sensors, "sensors", _core.Sensors, "a Sensors")
+        return dataclasses.replace(
+            self,
+            experiment=dataclasses.replace(self.experiment, sensors=sensors.source),
+            sensors=SensorConfig(**{k: getattr(sensors, k) for k in SENSOR_KEYS}),
+        )
+
     def controller_robot(self, plant: Any = None) -> _core.Robot:
         """The controllers' nominal model: ``robot``, or with ``experiment.controller_model ==
         "equivalent"`` and a ``plant`` that has an equivalent model (``plant.equivalent_robot()``,

@@ -329,13 +329,11 @@ def rust_trials(
     trials: int,
     threads: int | None,
     periods: int | None = None,
-    sensors: _core.Sensors | None = None,
 ) -> dict[str, np.ndarray]:
     """Trials ``first .. first + trials`` of one profile on a core plant: one call into Rust
     (``_core.monte_carlo_trials``, GIL released, ``threads`` rayon threads); the per-trial
     metric arrays (``rmse`` ... ``failed``). ``periods``: only the reference's first periods
-    (a check run). ``sensors``: the wheeled plant's sensor set instead of the experiment's
-    named one (the paper plant has none)."""
+    (a check run)."""
     exp = cfg.experiment
     _, ref = make_reference(profile, cfg)
     cut = slice(None) if periods is None else slice(periods)
@@ -345,8 +343,7 @@ def rust_trials(
     for name in ("disturbance", "noise"):  # read here, as plain tuples (the core checks values)
         widths[name] = tuple(_validate.vector(getattr(rnd, name), name, 3, finite=False))
     run: dict[str, Any] = {"trials": trials, "seed": seed, "first": first, "threads": threads}
-    own = {} if sensors is None or exp.plant == "paper" else {"sensors": sensors}
-    plant = make_plant(exp.plant, cfg, **own)  # nominal: the trials draw their truth around it
+    plant = make_plant(exp.plant, cfg)  # nominal: the trials draw their truth around it
     return _core.monte_carlo_trials(  # type: ignore[no-any-return]
         cfg.controller_for(controller, plant),
         plant,
@@ -361,18 +358,15 @@ def rust_trials(
 
 def run_trials(task: Mapping[str, Any]) -> dict[str, np.ndarray]:
     """One chunk of a Dask Monte-Carlo run, on a worker: trials ``first .. first + trials``
-    of ``task`` (config, profile, controller, randomization, seed, first, trials, and
-    optionally sensors: a sensor set instead of the experiment's named one) in one Rust
+    of ``task`` (config, profile, controller, randomization, seed, first, trials) in one Rust
     thread, or one after another in this process for a Python plant. Also the runner of a
     sweep's or the tuner's chunks (:func:`mecanum_adrc.sweep.run_chunk`)."""
     cfg, rnd = task["config"], task["randomization"]
     profile, controller, seed = task["profile"], task["controller"], task["seed"]
     first, n = task["first"], task["trials"]
-    sensors = task.get("sensors")
     if cfg.experiment.plant in PYTHON_PLANTS:
         rows = [
-            _python_trial(cfg, profile, controller, seed, i, rnd, sensors)
-            for i in range(first, first + n)
+            _python_trial(cfg, profile, controller, seed, i, rnd) for i in range(first, first + n)
         ]
         return {k: np.stack([r[k] for r in rows]) for k in rows[0]}
     return rust_trials(
@@ -384,7 +378,6 @@ def run_trials(task: Mapping[str, Any]) -> dict[str, np.ndarray]:
         first=first,
         trials=n,
         threads=1,
-        sensors=sensors,
     )
 
 
@@ -464,14 +457,11 @@ def _python_trial(
     seed: int,
     index: int,
     rnd: Randomization,
-    sensors: _core.Sensors | None = None,
 ) -> dict[str, np.ndarray]:
     """Trial ``index`` of a Python-plant run: its draws come from ``SeedSequence((seed,
     index))`` alone (mass, yaw inertia, floor friction, torque limit, sensor-noise seed), so the
-    result does not depend on which process runs it or in which order. ``sensors``: the plant's
-    sensor set instead of the experiment's named one."""
+    result does not depend on which process runs it or in which order."""
     exp = cfg.experiment
-    own = {} if sensors is None else {"sensors": sensors}
     rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence((seed, index))))
     u = rng.uniform(-1.0, 1.0, size=4)
     torque = _core.Motor().stall_wheel_torque(12.0)
@@ -483,7 +473,6 @@ def _python_trial(
         friction=0.7 * (1.0 + rnd.friction * u[2]),
         torque_limit=torque * (1.0 + rnd.motor * u[3]),
         seed=int(rng.integers(0, 2**63)),
-        **own,
     )
     prof, ref = make_reference(profile, cfg)
     res = simulate(

@@ -85,13 +85,12 @@ def _task(
     point: Mapping[str, Any],
     first: int,
     n: int,
-    sensors: _core.Sensors | None = None,
 ) -> dict[str, Any]:
     """The plain-data description of one chunk (picklable, small)."""
     rnd = dataclasses.asdict(design.randomization)
     rnd["disturbance"] = tuple(rnd["disturbance"])
     rnd["noise"] = tuple(rnd["noise"])
-    task = {
+    return {
         "config": design.config.to_dict(),
         "profile": design.profile,
         "randomization": rnd,
@@ -100,9 +99,6 @@ def _task(
         "first": first,
         "trials": n,
     }
-    if sensors is not None:
-        task["sensors"] = sensors
-    return task
 
 
 def run_chunk(task: Mapping[str, Any]) -> dict[str, np.ndarray]:
@@ -125,7 +121,6 @@ def run_chunk(task: Mapping[str, Any]) -> dict[str, np.ndarray]:
             "seed": task["seed"],
             "first": task["first"],
             "trials": task["trials"],
-            "sensors": task.get("sensors"),
         }
     )
     cols: dict[str, np.ndarray] = {}
@@ -374,7 +369,6 @@ def evaluate_points(
     backend: str = "local",
     workers: int | None = None,
     client: Any = None,
-    sensors: _core.Sensors | None = None,
 ) -> list[dict[str, np.ndarray]]:
     """The metric columns (:data:`METRIC_COLUMNS`, one entry per trial) of ``design.trials``
     trials at each of ``points`` (field to value, as :meth:`Design.points` gives them), on the
@@ -382,8 +376,7 @@ def evaluate_points(
     Trial ``i`` of every point is seeded from ``(design.seed, i)``, so the result depends on the
     points alone (used by :mod:`mecanum_adrc.tuning` to evaluate a generation of candidates).
     A plant written in Python (MuJoCo) runs its chunks in ``workers`` processes locally (default
-    one per core). ``sensors``: the wheeled or MuJoCo plant's sensor set instead of the
-    experiment's named one."""
+    one per core)."""
     _validate.option(backend, "backend", ("local", "dask"))
     if not points:
         return []
@@ -392,9 +385,7 @@ def evaluate_points(
         for p in range(len(points))
         for first in range(0, design.trials, design.chunk)
     ]
-    tasks = {
-        cid: _task(design, points[p], first, n, sensors) for cid, (p, first, n) in enumerate(chunks)
-    }
+    tasks = {cid: _task(design, points[p], first, n) for cid, (p, first, n) in enumerate(chunks)}
     parts: dict[int, dict[str, np.ndarray]] = {}
 
     def finished(cid: int, cols: dict[str, np.ndarray]) -> None:

@@ -635,14 +635,16 @@ def tune(
     )
 
     designs: dict[str, Design] = {}
-    plant_sensors: dict[str, _core.Sensors | None] = {}
     for name in names:
-        exp = dataclasses.replace(cfg.experiment, plant=name)
+        pcfg = cfg if sensors is None else cfg.with_sensors(sensors)
+        pcfg = dataclasses.replace(
+            pcfg, experiment=dataclasses.replace(pcfg.experiment, plant=name)
+        )
         prnd = rnd
         if name == "paper" and sensors is not None:
             prnd = _paper_randomization(rnd, sensors)
         designs[name] = Design(
-            config=dataclasses.replace(cfg, experiment=exp),
+            config=pcfg,
             profile=profile,
             randomization=prnd,
             trials=trials,
@@ -650,7 +652,6 @@ def tune(
             # a Python plant: one task per trial (processes, slow trials); else one Rust call
             chunk=1 if name in PYTHON_PLANTS else trials,
         )
-        plant_sensors[name] = None if name == "paper" else sensors
     first = designs[names[0]]
 
     def combine(per: Mapping[str, float]) -> float:
@@ -674,7 +675,6 @@ def tune(
                     backend=backend,
                     workers=workers,
                     client=dclient,
-                    sensors=plant_sensors[name],
                 )
                 for i, c in zip(ok, cols, strict=True):
                     out[i][name] = float(np.mean(cost.of_trials(c, cfg.robot)))

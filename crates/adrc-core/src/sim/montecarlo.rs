@@ -278,8 +278,8 @@ where
 }
 
 /// Randomized trials of `controller` on plants drawn around `prototype` by `randomization`
-/// (its ranges, then Gaussian measurement noise and the measurement delay): the trial builder of every plant kind, one
-/// `match` per run. Trial `i` is the same whatever `first`, `trials` and `threads`.
+/// (its ranges, then Gaussian measurement noise and the measurement delay): the trial builder
+/// of every plant kind, one `match` per run. Trial `i` is the same whatever `first`, `trials` and `threads`.
 ///
 /// # Errors
 /// The plant's period differs from the controller's; as [`monte_carlo`].
