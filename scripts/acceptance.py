@@ -140,7 +140,7 @@ def _plant(kind: str, cfg: Config, row: str) -> Any:
     return make_plant(kind, cfg, sensors=sensors)
 
 
-def _braking(kind: str, plant: Any) -> tuple[float, float, float] | None:
+def braking_of(kind: str, plant: Any) -> tuple[float, float, float] | None:
     """The braking deceleration the saturated row declares (m/s^2, m/s^2, rad/s^2): half the
     plant's traction along an axis (two wheels carry a diagonal move), none on the paper plant
     (no traction limit)."""
@@ -162,7 +162,7 @@ def controller(cfg: Config, kind: str, row: str, plant: Any) -> ma.Controller:
     if row == "noisy":
         opts.update(observer="boundary", noise=NOISE, latency=DELAY, latency_time=None)
     if row == "saturated":
-        opts.update(torque_limit=TORQUE_LIMIT, braking=_braking(kind, plant))
+        opts.update(torque_limit=TORQUE_LIMIT, braking=braking_of(kind, plant))
     inner = getattr(plant, "inner", plant)
     return ma.Controller(cfg.controller_robot(inner), cfg.gains, c.dt, **opts)
 

@@ -46,8 +46,10 @@ import mecanum_adrc as ma
 from mecanum_adrc.config import load_config
 from mecanum_adrc.simulation import ClippedWheelTorques
 
-# The number formatting and the marker handling of the other generated tables.
+# The number formatting and the marker handling of the other generated tables; the braking
+# deceleration declared as the acceptance runs declare it.
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from acceptance import braking_of, mujoco_available  # noqa: E402
 from experiment_tables import committed_table, fmt, replace_table  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -56,8 +58,6 @@ NAME = "saturation"
 ODOMETRY = "saturation-odometry"
 CONFIG = ROOT / "examples" / "tuned.toml"
 TORQUE_CLIP = 1.5
-#: The MuJoCo plant's roller friction coefficient (its default).
-MUJOCO_MU = 0.7
 VOLTAGES = (6.0, 12.0, 24.0, 48.0)
 LENGTHS = (0.5, 1.0, 2.0, 3.0)
 MOVES = ("diagonal", "x", "rotation", "rotation, C3 theta 2.5")
@@ -125,11 +125,7 @@ def declared(kind: str, inner: Any, vb: float, actuator: str) -> dict[str, Any]:
     peak = ma.Motor().stall_wheel_torque(vb)
     if actuator == "voltage+clip":
         peak = min(peak, TORQUE_CLIP)
-    if kind == "mujoco":
-        a = MUJOCO_MU * 9.81 / math.sqrt(2.0) / 2.0
-    else:
-        a = inner.slip_acceleration / 2.0
-    return {"torque_limit": peak, "braking": (a, a, 1e3)}
+    return {"torque_limit": peak, "braking": braking_of(kind, inner)}
 
 
 def controller_of(cfg: Any, inner: Any, move: str, opts: dict[str, Any]) -> ma.Controller:
@@ -175,14 +171,6 @@ def passes(r: dict[str, Any], lever: float) -> bool:
         and r["final_xy"] <= FINAL_BOUND
         and r["final_theta"] * lever <= FINAL_BOUND
     )
-
-
-def mujoco_available() -> bool:
-    try:
-        import mujoco  # noqa: F401
-    except ImportError:
-        return False
-    return True
 
 
 _SETUP_TITLE = {
